@@ -1,0 +1,71 @@
+// Copyright 2026 The headeye Authors.
+//
+// The `headeye` command, minus flag parsing: main() turns flags into
+// CliOptions and calls RunCli, which tests call directly.
+
+#ifndef HEADEYE_CLIENT_CLI_H_
+#define HEADEYE_CLIENT_CLI_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "client/backend.h"
+#include "headeye/model/plan.h"
+#include "headeye/model/request.h"
+
+namespace headeye::client {
+
+// Exit codes of RunCli.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // The call or the output failed.
+inline constexpr int kExitUsage = 2;    // Bad flags or input; nothing ran.
+
+// The request as the user typed it; unset numbers are reported as missing.
+struct RequestFlags {
+  std::optional<double> angle_deg;       // --angle, degrees, [-90, 90].
+  std::optional<double> display_time_s;  // --display-time, seconds, (0, 60].
+  std::optional<double> fps;             // --fps, Hz, (0, 1000].
+  std::string mode = "gaze_locked";      // --mode, gaze_locked | paper.
+  uint32_t start_frame = 0;              // --start-frame, < N.
+};
+
+struct CliOptions {
+  std::string command;  // "synth", "plan" or "health".
+  RequestFlags request;
+  bool local = false;   // --local: the model in-process, no server.
+  RemoteOptions remote;
+  std::string format = "csv";  // --format, see FrameFormats().
+  std::string out;             // --out; empty = standard output.
+};
+
+// The CLI flag that sets a model field ("angle_deg" -> "--angle").
+std::string FlagForField(const std::string& field);
+
+// Parses --mode ("gaze_locked" or "paper", any case).
+absl::StatusOr<SynthesisMode> ParseMode(const std::string& text);
+
+// The validated request, or INVALID_ARGUMENT whose message starts with the
+// flag at fault ("--angle: angle_deg must be ...").
+absl::StatusOr<GazeRequest> BuildRequest(const RequestFlags& flags);
+
+// Builds the back end RunCli uses. Tests can substitute their own.
+using BackendFactory = std::function<absl::StatusOr<std::unique_ptr<Backend>>(
+    const CliOptions& options)>;
+
+// Runs `options.command`, writing results to `out` (or options.out) and one
+// line per error to `err`. Returns a kExit* code.
+int RunCli(const CliOptions& options, const BackendFactory& make_backend,
+           std::ostream& out, std::ostream& err);
+
+// The plan as one JSON object (pretty-printed, newline-terminated); every
+// number in shortest round-trip form, times in seconds, angles in degrees.
+std::string PlanToJson(const GazePlan& plan);
+
+}  // namespace headeye::client
+
+#endif  // HEADEYE_CLIENT_CLI_H_

@@ -1,0 +1,13 @@
+# The model: pure C++ (abseil only), no gRPC or protobuf.
+add_library(headeye_model
+  frame.cc
+  numbers.cc
+  plan.cc
+  request.cc
+  tables.cc
+)
+add_library(headeye::model ALIAS headeye_model)
+target_include_directories(headeye_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(headeye_model PUBLIC
+  absl::status absl::statusor absl::strings absl::cord absl::span)

@@ -1,0 +1,52 @@
+// Copyright 2026 The headeye Authors.
+//
+// Sampling a GazePlan: one frame by index, in O(1), without state.
+
+#ifndef HEADEYE_MODEL_FRAME_H_
+#define HEADEYE_MODEL_FRAME_H_
+
+#include <cstdint>
+#include <string_view>
+
+#include "absl/types/span.h"
+#include "headeye/model/plan.h"
+
+namespace headeye {
+
+enum class EyePhase { kLatency, kSaccade, kVor, kFixation };
+enum class HeadPhase { kLatency, kMovement, kHold };
+
+// "LATENCY", "SACCADE", "VOR", "FIXATION" / "LATENCY", "MOVEMENT", "HOLD".
+std::string_view EyePhaseName(EyePhase phase);
+std::string_view HeadPhaseName(HeadPhase phase);
+
+struct Frame {
+  uint32_t index = 0;         // 0-based frame number, < plan.frame_count.
+  double time_s = 0.0;        // index / fps, seconds from target onset.
+  double head_yaw_deg = 0.0;  // Head relative to its initial facing.
+  double eye_yaw_deg = 0.0;   // Eye relative to the head.
+  double gaze_yaw_deg = 0.0;  // head_yaw_deg + eye_yaw_deg.
+  EyePhase eye_phase = EyePhase::kLatency;
+  HeadPhase head_phase = HeadPhase::kLatency;
+};
+
+// The shape of model-spec D4, g(u) = e^(a (u - 1)) * sin(pi u / 2)^b, for u
+// in [0, 1]: g(0) = 0 (b > 0), g(1) = 1.
+double Shape(double u, const ShapeConstants& shape);
+
+// The curves at time `time_s` (seconds, any finite value; t < 0 is before
+// onset). Exposed so tests can probe the continuous curves between frames.
+// Returns head, eye, gaze and phases; `index` is left 0.
+Frame EvaluateAt(const GazePlan& plan, double time_s);
+
+// Frame `index` of the clip. Precondition: index < plan.frame_count (use
+// CheckStartFrame for input from outside). Pure and O(1).
+Frame EvaluateFrame(const GazePlan& plan, uint32_t index);
+
+// Frames [first, first + out.size()) into `out`. Precondition:
+// first + out.size() <= plan.frame_count.
+void EvaluateFrames(const GazePlan& plan, uint32_t first, absl::Span<Frame> out);
+
+}  // namespace headeye
+
+#endif  // HEADEYE_MODEL_FRAME_H_

@@ -1,0 +1,20 @@
+// Copyright 2026 The headeye Authors.
+//
+// Text for doubles that reads back to the same bits.
+
+#ifndef HEADEYE_MODEL_NUMBERS_H_
+#define HEADEYE_MODEL_NUMBERS_H_
+
+#include <string>
+
+namespace headeye {
+
+// Appends the shortest decimal form of `value` that parses back to exactly
+// `value` (std::to_chars), e.g. "0.1", "1e-05", "-33.46". Non-finite values
+// are written "nan", "inf" and "-inf"; -0 is written "-0".
+void AppendShortest(double value, std::string* out);
+std::string FormatShortest(double value);
+
+}  // namespace headeye
+
+#endif  // HEADEYE_MODEL_NUMBERS_H_

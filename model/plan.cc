@@ -1,0 +1,138 @@
+// Copyright 2026 The headeye Authors.
+
+#include "headeye/model/plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/cord.h"
+#include "absl/strings/str_cat.h"
+#include "headeye/model/frame.h"
+
+namespace headeye {
+namespace {
+
+// A part that starts at `start_s` and lasts `frames` table frames.
+PartPlan MakePart(double start_s, double frames, double table_fps,
+                  double amplitude_deg, const ShapeConstants& shape) {
+  PartPlan part;
+  part.start_s = start_s;
+  part.duration_s = frames / table_fps;  // Model-spec D1.
+  part.end_s = part.start_s + part.duration_s;
+  part.amplitude_deg = amplitude_deg;
+  part.shape = shape;
+  return part;
+}
+
+}  // namespace
+
+ParameterSet<double> EvaluateParameters(const ModelTables& tables,
+                                        double abs_angle_deg,
+                                        double display_time_s) {
+  const std::vector<DisplayTimeRow>& rows = tables.rows;
+  // Model-spec D3: the row below T (k) and the weight of the row above.
+  size_t k = 0;
+  double w = 0.0;
+  if (display_time_s >= rows.back().display_time_s) {
+    k = rows.size() - 1;
+  } else if (display_time_s > rows.front().display_time_s) {
+    while (rows[k + 1].display_time_s <= display_time_s) ++k;
+    w = (display_time_s - rows[k].display_time_s) /
+        (rows[k + 1].display_time_s - rows[k].display_time_s);
+  }
+  ParameterSet<double> values;
+  for (int p = 0; p < kParameterCount; ++p) {
+    const LinearFit& low = rows[k].fits.*kParameterMembers<LinearFit>[p];
+    double value = low.At(abs_angle_deg);
+    if (w > 0.0) {
+      const LinearFit& high = rows[k + 1].fits.*kParameterMembers<LinearFit>[p];
+      value = (1.0 - w) * value + w * high.At(abs_angle_deg);
+    }
+    // Model-spec D5: only custom tables can go negative.
+    values.*kParameterMembers<double>[p] = std::max(0.0, value);
+  }
+  return values;
+}
+
+absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
+                                      const ModelTables& tables) {
+  if (absl::Status s = ValidateGazeRequest(request); !s.ok()) return s;
+  if (absl::Status s = ValidateModelTables(tables); !s.ok()) return s;
+
+  GazePlan plan;
+  plan.request = request;
+  // Model-spec D2. +0.0 folds a requested -0 into 0.
+  plan.abs_angle_deg = std::fabs(request.angle_deg) + 0.0;
+  plan.sign = request.angle_deg > 0 ? 1.0 : (request.angle_deg < 0 ? -1.0 : 0.0);
+  plan.model_display_time_s =
+      std::clamp(request.display_time_s, tables.rows.front().display_time_s,
+                 tables.rows.back().display_time_s);
+  plan.parameters = EvaluateParameters(tables, plan.abs_angle_deg,
+                                       plan.model_display_time_s);
+  const ParameterSet<double>& p = plan.parameters;
+  const double s = plan.sign;
+  const double a = plan.abs_angle_deg;
+  const double fps30 = tables.table_fps;
+
+  // Head share (model-spec section 5): the head's part of the paper's final
+  // gaze, theta^H_2 / (theta^E_2 - theta^E_3 + theta^H_2), in [0, 1].
+  const double denominator =
+      p.eye_saccade_angle - p.eye_vor_angle + p.head_movement_angle;
+  plan.head_share =
+      denominator > 0
+          ? std::clamp(p.head_movement_angle / denominator, 0.0, 1.0)
+          : 0.0;
+  plan.oculomotor_range_deg = tables.oculomotor_range_deg;
+
+  const bool paper = request.mode == SynthesisMode::kPaper;
+  // Timeline (model-spec D6): t_E2 = T^E_1, t_E3 = t_E2 + T^E_2,
+  // t_E4 = t_E3 + T^E_3, t_H2 = T^H_1, t_H3 = t_H2 + T^H_2.
+  plan.eye_latency = MakePart(0.0, p.eye_latency, fps30, 0.0, {});
+  plan.eye_saccade =
+      MakePart(plan.eye_latency.end_s, p.eye_saccade_duration, fps30,
+               paper ? s * p.eye_saccade_angle : s * a,
+               tables.eye_saccade_shape);
+  const PartPlan paper_vor =
+      MakePart(plan.eye_saccade.end_s, p.eye_vor_duration, fps30,
+               -s * p.eye_vor_angle, tables.eye_vor_shape);
+  plan.eye_paper_end_s = paper_vor.end_s;
+  plan.head_latency = MakePart(0.0, p.head_latency, fps30, 0.0, {});
+  plan.head_movement =
+      MakePart(plan.head_latency.end_s, p.head_movement_duration, fps30,
+               paper ? s * p.head_movement_angle : s * plan.head_share * a,
+               tables.head_movement_shape);
+
+  if (paper) {
+    plan.eye_vor = paper_vor;
+  } else {
+    // GAZE_LOCKED's VOR is the eye countering the head after the saccade:
+    // [t_E3, max(t_E3, t_H3)). Its amplitude is read off the curve, so the
+    // plan stays consistent with the frames, OMR clamp included.
+    plan.eye_vor = paper_vor;
+    plan.eye_vor.end_s = std::max(plan.eye_saccade.end_s, plan.head_movement.end_s);
+    plan.eye_vor.duration_s = plan.eye_vor.end_s - plan.eye_vor.start_s;
+    plan.eye_vor.amplitude_deg =
+        plan.eye_vor.duration_s > 0
+            ? EvaluateAt(plan, plan.eye_vor.end_s).eye_yaw_deg -
+                  EvaluateAt(plan, plan.eye_vor.start_s).eye_yaw_deg + 0.0
+            : 0.0;
+  }
+
+  plan.end_time_s = std::max(
+      {request.display_time_s, plan.eye_paper_end_s, plan.head_movement.end_s});
+  plan.frame_count = static_cast<uint32_t>(
+      std::ceil(plan.end_time_s * request.fps - 1e-9) + 1.0);
+  return plan;
+}
+
+absl::Status CheckStartFrame(const GazePlan& plan, uint32_t start_frame) {
+  if (start_frame < plan.frame_count) return absl::OkStatus();
+  absl::Status status = absl::OutOfRangeError(absl::StrCat(
+      "start_frame must be less than the clip's frame count N = ",
+      plan.frame_count, " (frames 0..", plan.frame_count - 1, "); got ",
+      start_frame));
+  status.SetPayload(kFieldPayloadUrl, absl::Cord(kStartFrameField));
+  return status;
+}
+
+}  // namespace headeye
