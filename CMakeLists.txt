@@ -11,7 +11,6 @@ endif()
 
 option(HEADEYE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HEADEYE_BUILD_BENCHMARKS "Build the Google Benchmark targets and bench tools" ON)
-option(HEADEYE_BUILD_SERVICE "Build the gRPC proto library, server and remote CLI" ON)
 set(HEADEYE_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
 # Warnings are errors for the project's own code only; generated protobuf
@@ -35,10 +34,8 @@ if(HEADEYE_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(model)
-if(HEADEYE_BUILD_SERVICE)
-  add_subdirectory(proto)
-  add_subdirectory(server)
-endif()
+add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(client)
 if(HEADEYE_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# The generated headeye.v1 library (see issue 3).

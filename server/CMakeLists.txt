@@ -1,0 +1,1 @@
+# headeye-server (see issue 3).
