@@ -1,1 +1,76 @@
-# The generated headeye.v1 library (see issue 3).
+# The generated headeye.v1 library (C++ messages and gRPC stubs) and
+# headeye_wire, the one place where proto and model types meet.
+#
+# Debian 12: gRPC's CMake config needs protobuf-compiler-grpc (the plugins)
+# and libprotobuf-dev, which libgrpc++-dev does not pull in; scripts/setup.sh
+# installs both.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+set(HEADEYE_PROTO_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(HEADEYE_PROTO_FILES
+  headeye/v1/headeye.proto
+  grpc/health/v1/health.proto
+)
+set(HEADEYE_PROTO_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(HEADEYE_PROTO_SOURCES)
+foreach(proto IN LISTS HEADEYE_PROTO_FILES)
+  string(REGEX REPLACE "\\.proto$" "" stem ${proto})
+  set(outputs
+    ${HEADEYE_PROTO_GEN_DIR}/${stem}.pb.cc
+    ${HEADEYE_PROTO_GEN_DIR}/${stem}.pb.h
+    ${HEADEYE_PROTO_GEN_DIR}/${stem}.grpc.pb.cc
+    ${HEADEYE_PROTO_GEN_DIR}/${stem}.grpc.pb.h)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HEADEYE_PROTO_GEN_DIR}
+    COMMAND protobuf::protoc
+      -I ${HEADEYE_PROTO_DIR}
+      --cpp_out=${HEADEYE_PROTO_GEN_DIR}
+      --grpc_out=${HEADEYE_PROTO_GEN_DIR}
+      --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+      ${proto}
+    DEPENDS ${HEADEYE_PROTO_DIR}/${proto} protobuf::protoc gRPC::grpc_cpp_plugin
+    WORKING_DIRECTORY ${HEADEYE_PROTO_DIR}
+    COMMENT "protoc ${proto} (C++ and gRPC)"
+    VERBATIM)
+  list(APPEND HEADEYE_PROTO_SOURCES ${outputs})
+endforeach()
+
+add_library(headeye_proto ${HEADEYE_PROTO_SOURCES})
+add_library(headeye::proto ALIAS headeye_proto)
+# Generated code is not ours to fix; keep -Werror from turning a protoc
+# upgrade into a build break.
+target_compile_options(headeye_proto PRIVATE -Wno-error)
+target_include_directories(headeye_proto SYSTEM PUBLIC ${HEADEYE_PROTO_GEN_DIR})
+target_link_libraries(headeye_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# Python messages and stubs for examples/python (protoc + grpc_python_plugin),
+# generated into the build tree, never committed.
+set(HEADEYE_PYTHON_STUB_DIR ${CMAKE_CURRENT_BINARY_DIR}/python
+    CACHE INTERNAL "Where the headeye.v1 Python stubs are generated")
+add_custom_command(
+  OUTPUT ${HEADEYE_PYTHON_STUB_DIR}/headeye/v1/headeye_pb2.py
+         ${HEADEYE_PYTHON_STUB_DIR}/headeye/v1/headeye_pb2_grpc.py
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HEADEYE_PYTHON_STUB_DIR}
+  COMMAND protobuf::protoc
+    -I ${HEADEYE_PROTO_DIR}
+    --python_out=${HEADEYE_PYTHON_STUB_DIR}
+    --grpc_python_out=${HEADEYE_PYTHON_STUB_DIR}
+    --plugin=protoc-gen-grpc_python=$<TARGET_FILE:gRPC::grpc_python_plugin>
+    headeye/v1/headeye.proto
+  DEPENDS ${HEADEYE_PROTO_DIR}/headeye/v1/headeye.proto protobuf::protoc
+          gRPC::grpc_python_plugin
+  WORKING_DIRECTORY ${HEADEYE_PROTO_DIR}
+  COMMENT "protoc headeye.proto (Python and gRPC)"
+  VERBATIM)
+add_custom_target(headeye_python_stubs ALL
+  DEPENDS ${HEADEYE_PYTHON_STUB_DIR}/headeye/v1/headeye_pb2.py
+          ${HEADEYE_PYTHON_STUB_DIR}/headeye/v1/headeye_pb2_grpc.py)
+
+# Conversions between headeye.v1 and the model, shared by server and client.
+add_library(headeye_wire wire.cc)
+add_library(headeye::wire ALIAS headeye_wire)
+target_include_directories(headeye_wire PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(headeye_wire PUBLIC headeye::proto headeye::model
+  absl::status absl::statusor absl::strings)

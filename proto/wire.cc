@@ -1,0 +1,285 @@
+// Copyright 2026 The headeye Authors.
+
+#include "proto/wire.h"
+
+#include <cmath>
+
+#include "absl/strings/cord.h"
+#include "absl/strings/str_cat.h"
+
+namespace headeye::wire {
+namespace {
+
+absl::Status WithField(absl::Status status, const std::string& field) {
+  status.SetPayload(kFieldPayloadUrl, absl::Cord(field));
+  return status;
+}
+
+v1::EyePhase EyePhaseToProto(EyePhase phase) {
+  switch (phase) {
+    case EyePhase::kLatency:
+      return v1::EYE_PHASE_LATENCY;
+    case EyePhase::kSaccade:
+      return v1::EYE_PHASE_SACCADE;
+    case EyePhase::kVor:
+      return v1::EYE_PHASE_VOR;
+    case EyePhase::kFixation:
+      return v1::EYE_PHASE_FIXATION;
+  }
+  return v1::EYE_PHASE_UNSPECIFIED;
+}
+
+v1::HeadPhase HeadPhaseToProto(HeadPhase phase) {
+  switch (phase) {
+    case HeadPhase::kLatency:
+      return v1::HEAD_PHASE_LATENCY;
+    case HeadPhase::kMovement:
+      return v1::HEAD_PHASE_MOVEMENT;
+    case HeadPhase::kHold:
+      return v1::HEAD_PHASE_HOLD;
+  }
+  return v1::HEAD_PHASE_UNSPECIFIED;
+}
+
+void PartToProto(const PartPlan& part, bool with_shape, v1::PlanPart* proto) {
+  proto->set_start_s(part.start_s);
+  proto->set_duration_s(part.duration_s);
+  proto->set_end_s(part.end_s);
+  proto->set_amplitude_deg(part.amplitude_deg);
+  if (with_shape) {
+    proto->mutable_shape()->set_a(part.shape.a);
+    proto->mutable_shape()->set_b(part.shape.b);
+  }
+}
+
+PartPlan PartFromProto(const v1::PlanPart& proto) {
+  PartPlan part;
+  part.start_s = proto.start_s();
+  part.duration_s = proto.duration_s();
+  part.end_s = proto.end_s();
+  part.amplitude_deg = proto.amplitude_deg();
+  // Latency parts carry no shape; the model's default stands for them.
+  if (proto.has_shape()) {
+    part.shape.a = proto.shape().a();
+    part.shape.b = proto.shape().b();
+  }
+  return part;
+}
+
+// The plan's parameters and the proto's, member by member in the order of
+// kParameterMembers (tables.h).
+using ProtoParameterGetter = double (v1::ModelParameters::*)() const;
+using ProtoParameterSetter = void (v1::ModelParameters::*)(double);
+constexpr ProtoParameterGetter kProtoParameterGetters[kParameterCount] = {
+    &v1::ModelParameters::eye_latency_frames,
+    &v1::ModelParameters::eye_saccade_duration_frames,
+    &v1::ModelParameters::eye_vor_duration_frames,
+    &v1::ModelParameters::eye_saccade_angle_deg,
+    &v1::ModelParameters::eye_vor_angle_deg,
+    &v1::ModelParameters::head_latency_frames,
+    &v1::ModelParameters::head_movement_duration_frames,
+    &v1::ModelParameters::head_movement_angle_deg,
+};
+constexpr ProtoParameterSetter kProtoParameterSetters[kParameterCount] = {
+    &v1::ModelParameters::set_eye_latency_frames,
+    &v1::ModelParameters::set_eye_saccade_duration_frames,
+    &v1::ModelParameters::set_eye_vor_duration_frames,
+    &v1::ModelParameters::set_eye_saccade_angle_deg,
+    &v1::ModelParameters::set_eye_vor_angle_deg,
+    &v1::ModelParameters::set_head_latency_frames,
+    &v1::ModelParameters::set_head_movement_duration_frames,
+    &v1::ModelParameters::set_head_movement_angle_deg,
+};
+
+}  // namespace
+
+absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode) {
+  switch (proto_mode) {
+    case v1::SYNTHESIS_MODE_UNSPECIFIED:
+    case v1::SYNTHESIS_MODE_GAZE_LOCKED:
+      return SynthesisMode::kGazeLocked;
+    case v1::SYNTHESIS_MODE_PAPER:
+      return SynthesisMode::kPaper;
+  }
+  return WithField(
+      absl::InvalidArgumentError(absl::StrCat(
+          "mode must be SYNTHESIS_MODE_UNSPECIFIED (0, served as GAZE_LOCKED), "
+          "SYNTHESIS_MODE_GAZE_LOCKED (1) or SYNTHESIS_MODE_PAPER (2); got ",
+          proto_mode)),
+      kModeField);
+}
+
+v1::SynthesisMode ModeToProto(SynthesisMode mode) {
+  return mode == SynthesisMode::kPaper ? v1::SYNTHESIS_MODE_PAPER
+                                       : v1::SYNTHESIS_MODE_GAZE_LOCKED;
+}
+
+absl::StatusOr<GazeRequest> RequestFromProto(const v1::GazeRequest& proto) {
+  GazeRequest request;
+  request.angle_deg = proto.angle_deg();
+  request.display_time_s = proto.display_time_s();
+  request.fps = proto.fps();
+  // The numeric fields are checked first, as the model orders its checks,
+  // so a request with several bad fields gets the same answer from the
+  // server and from the in-process model.
+  absl::StatusOr<SynthesisMode> mode = ModeFromProto(proto.mode());
+  request.mode = mode.value_or(SynthesisMode::kGazeLocked);
+  if (absl::Status s = ValidateGazeRequest(request); !s.ok()) return s;
+  if (!mode.ok()) return mode.status();
+  return request;
+}
+
+v1::GazeRequest RequestToProto(const GazeRequest& request,
+                               uint32_t start_frame) {
+  v1::GazeRequest proto;
+  proto.set_angle_deg(request.angle_deg);
+  proto.set_display_time_s(request.display_time_s);
+  proto.set_fps(request.fps);
+  proto.set_mode(ModeToProto(request.mode));
+  proto.set_start_frame(start_frame);
+  return proto;
+}
+
+void FrameToProto(const Frame& frame, v1::HeadEyeFrame* proto) {
+  proto->set_index(frame.index);
+  proto->set_time_s(frame.time_s);
+  proto->set_head_yaw_deg(frame.head_yaw_deg);
+  proto->set_eye_yaw_deg(frame.eye_yaw_deg);
+  proto->set_gaze_yaw_deg(frame.gaze_yaw_deg);
+  proto->set_eye_phase(EyePhaseToProto(frame.eye_phase));
+  proto->set_head_phase(HeadPhaseToProto(frame.head_phase));
+}
+
+absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto) {
+  Frame frame;
+  frame.index = proto.index();
+  frame.time_s = proto.time_s();
+  frame.head_yaw_deg = proto.head_yaw_deg();
+  frame.eye_yaw_deg = proto.eye_yaw_deg();
+  frame.gaze_yaw_deg = proto.gaze_yaw_deg();
+  switch (proto.eye_phase()) {
+    case v1::EYE_PHASE_LATENCY:
+      frame.eye_phase = EyePhase::kLatency;
+      break;
+    case v1::EYE_PHASE_SACCADE:
+      frame.eye_phase = EyePhase::kSaccade;
+      break;
+    case v1::EYE_PHASE_VOR:
+      frame.eye_phase = EyePhase::kVor;
+      break;
+    case v1::EYE_PHASE_FIXATION:
+      frame.eye_phase = EyePhase::kFixation;
+      break;
+    default:
+      return absl::DataLossError(
+          absl::StrCat("frame ", proto.index(), ": eye_phase ",
+                       static_cast<int>(proto.eye_phase()),
+                       " is not a phase (expected 1..4)"));
+  }
+  switch (proto.head_phase()) {
+    case v1::HEAD_PHASE_LATENCY:
+      frame.head_phase = HeadPhase::kLatency;
+      break;
+    case v1::HEAD_PHASE_MOVEMENT:
+      frame.head_phase = HeadPhase::kMovement;
+      break;
+    case v1::HEAD_PHASE_HOLD:
+      frame.head_phase = HeadPhase::kHold;
+      break;
+    default:
+      return absl::DataLossError(
+          absl::StrCat("frame ", proto.index(), ": head_phase ",
+                       static_cast<int>(proto.head_phase()),
+                       " is not a phase (expected 1..3)"));
+  }
+  return frame;
+}
+
+void PlanToProto(const GazePlan& plan, double table_fps, v1::GazePlan* proto) {
+  proto->set_mode(ModeToProto(plan.request.mode));
+  proto->set_angle_deg(plan.request.angle_deg);
+  proto->set_requested_display_time_s(plan.request.display_time_s);
+  proto->set_model_display_time_s(plan.model_display_time_s);
+  proto->set_display_time_clamped(plan.model_display_time_s !=
+                                  plan.request.display_time_s);
+  proto->set_fps(plan.request.fps);
+  proto->set_frame_count(plan.frame_count);
+  proto->set_end_time_s(plan.end_time_s);
+  PartToProto(plan.eye_latency, false, proto->mutable_eye_latency());
+  PartToProto(plan.eye_saccade, true, proto->mutable_eye_saccade());
+  PartToProto(plan.eye_vor, true, proto->mutable_eye_vor());
+  PartToProto(plan.head_latency, false, proto->mutable_head_latency());
+  PartToProto(plan.head_movement, true, proto->mutable_head_movement());
+  proto->set_eye_paper_end_s(plan.eye_paper_end_s);
+  proto->set_head_share(plan.head_share);
+  proto->set_oculomotor_range_deg(plan.oculomotor_range_deg);
+  v1::ModelParameters* parameters = proto->mutable_parameters();
+  for (int p = 0; p < kParameterCount; ++p) {
+    (parameters->*kProtoParameterSetters[p])(
+        plan.parameters.*kParameterMembers<double>[p]);
+  }
+  proto->set_table_fps(table_fps);
+}
+
+absl::StatusOr<GazePlan> PlanFromProto(const v1::GazePlan& proto) {
+  GazePlan plan;
+  switch (proto.mode()) {
+    case v1::SYNTHESIS_MODE_GAZE_LOCKED:
+      plan.request.mode = SynthesisMode::kGazeLocked;
+      break;
+    case v1::SYNTHESIS_MODE_PAPER:
+      plan.request.mode = SynthesisMode::kPaper;
+      break;
+    default:
+      return absl::DataLossError(absl::StrCat(
+          "plan: mode ", static_cast<int>(proto.mode()),
+          " is not a mode served (expected GAZE_LOCKED or PAPER)"));
+  }
+  plan.request.angle_deg = proto.angle_deg();
+  plan.request.display_time_s = proto.requested_display_time_s();
+  plan.request.fps = proto.fps();
+  // Derived exactly as MakeGazePlan does (model-spec D2).
+  plan.abs_angle_deg = std::fabs(plan.request.angle_deg) + 0.0;
+  plan.sign = plan.request.angle_deg > 0
+                  ? 1.0
+                  : (plan.request.angle_deg < 0 ? -1.0 : 0.0);
+  plan.model_display_time_s = proto.model_display_time_s();
+  for (int p = 0; p < kParameterCount; ++p) {
+    plan.parameters.*kParameterMembers<double>[p] =
+        (proto.parameters().*kProtoParameterGetters[p])();
+  }
+  plan.eye_latency = PartFromProto(proto.eye_latency());
+  plan.eye_saccade = PartFromProto(proto.eye_saccade());
+  plan.eye_vor = PartFromProto(proto.eye_vor());
+  plan.head_latency = PartFromProto(proto.head_latency());
+  plan.head_movement = PartFromProto(proto.head_movement());
+  plan.eye_paper_end_s = proto.eye_paper_end_s();
+  plan.head_share = proto.head_share();
+  plan.oculomotor_range_deg = proto.oculomotor_range_deg();
+  plan.end_time_s = proto.end_time_s();
+  plan.frame_count = proto.frame_count();
+  return plan;
+}
+
+grpc::Status ToGrpcStatus(const absl::Status& status) {
+  if (status.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
+                      std::string(status.message()));
+}
+
+absl::Status FromGrpcStatus(
+    const grpc::Status& status,
+    const std::multimap<grpc::string_ref, grpc::string_ref>&
+        trailing_metadata) {
+  if (status.ok()) return absl::OkStatus();
+  absl::Status result(static_cast<absl::StatusCode>(status.error_code()),
+                      status.error_message());
+  auto field = trailing_metadata.find(kFieldMetadataKey);
+  if (field != trailing_metadata.end()) {
+    result = WithField(std::move(result),
+                       std::string(field->second.data(), field->second.size()));
+  }
+  return result;
+}
+
+}  // namespace headeye::wire

@@ -1,0 +1,73 @@
+// Copyright 2026 The headeye Authors.
+//
+// headeye.v1 <-> model types. The server is proto -> model, call, model ->
+// proto; the remote CLI is the reverse. Both go through these functions so
+// that the two ends cannot disagree on a field, an enum value or a status.
+// Every conversion is exact: doubles cross the wire bit for bit.
+
+#ifndef HEADEYE_PROTO_WIRE_H_
+#define HEADEYE_PROTO_WIRE_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "grpcpp/support/status.h"
+#include "grpcpp/support/string_ref.h"
+#include "headeye/model/frame.h"
+#include "headeye/model/plan.h"
+#include "headeye/model/request.h"
+#include "headeye/v1/headeye.pb.h"
+
+namespace headeye::wire {
+
+// The trailing-metadata key under which the server names the request field
+// a non-OK status is about ("angle_deg", "start_frame", ...), so that a
+// client can point at its own input (the CLI names its flag) without
+// parsing the message. Absent when the status is about no field.
+inline constexpr char kFieldMetadataKey[] = "headeye-field";
+
+// SynthesisMode both ways. UNSPECIFIED is served as GAZE_LOCKED (the
+// contract); a number that is no SynthesisMode value is INVALID_ARGUMENT
+// naming "mode".
+absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode);
+v1::SynthesisMode ModeToProto(SynthesisMode mode);
+
+// The request a GazeRequest asks for, validated: INVALID_ARGUMENT naming
+// the first bad field (angle_deg, display_time_s, fps, then mode) and its
+// range, with the field as the status payload (request.h). start_frame is
+// not part of the model request; see CheckStartFrame.
+absl::StatusOr<GazeRequest> RequestFromProto(const v1::GazeRequest& proto);
+// The wire request for `request` starting at `start_frame`.
+v1::GazeRequest RequestToProto(const GazeRequest& request,
+                               uint32_t start_frame);
+
+// Frames both ways. FrameFromProto rejects a phase that is UNSPECIFIED or
+// unknown (DATA_LOSS: the server never sends one).
+void FrameToProto(const Frame& frame, v1::HeadEyeFrame* proto);
+absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto);
+
+// Plans both ways. `table_fps` is the frame rate of the plan's parameter
+// durations (ModelTables::table_fps). PlanFromProto gives back exactly the
+// model's GazePlan (request, derived |angle| and sign included); it rejects
+// a mode other than GAZE_LOCKED or PAPER (DATA_LOSS).
+void PlanToProto(const GazePlan& plan, double table_fps, v1::GazePlan* proto);
+absl::StatusOr<GazePlan> PlanFromProto(const v1::GazePlan& proto);
+
+// The one mapping from the model's statuses to the wire's: same code (absl
+// and gRPC share the canonical numbering), same message. The field payload
+// travels separately, under kFieldMetadataKey.
+grpc::Status ToGrpcStatus(const absl::Status& status);
+
+// The reverse, for clients: the code and message, and the field payload
+// from `trailing_metadata` (a ClientContext's GetServerTrailingMetadata())
+// when the server sent one.
+absl::Status FromGrpcStatus(
+    const grpc::Status& status,
+    const std::multimap<grpc::string_ref, grpc::string_ref>& trailing_metadata);
+
+}  // namespace headeye::wire
+
+#endif  // HEADEYE_PROTO_WIRE_H_
