@@ -1,0 +1,117 @@
+# headeye-server pods. The server is stateless (every frame is a pure function
+# of the request), so any pod serves any call and the Deployment scales
+# horizontally (hpa.yaml). Figures behind the numbers: docs/deploy.md.
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: headeye
+  labels:
+    app.kubernetes.io/name: headeye
+    app.kubernetes.io/component: server
+spec:
+  # The HPA owns the replica count once it runs; this is the starting point,
+  # and the PDB needs at least two to allow a voluntary disruption.
+  replicas: 2
+  revisionHistoryLimit: 3
+  selector:
+    matchLabels:
+      app.kubernetes.io/name: headeye
+      app.kubernetes.io/component: server
+  strategy:
+    type: RollingUpdate
+    rollingUpdate:
+      # A new pod is ready (gRPC probe SERVING) before an old one goes.
+      maxSurge: 1
+      maxUnavailable: 0
+  template:
+    metadata:
+      labels:
+        app.kubernetes.io/name: headeye
+        app.kubernetes.io/component: server
+    spec:
+      automountServiceAccountToken: false
+      enableServiceLinks: false
+      # Longer than the preStop pause (5 s) plus the server's --shutdown_grace
+      # (20 s below), so that in-flight streams finish before the kubelet's
+      # SIGKILL; tests/deploy/manifest_test.py checks the sum.
+      terminationGracePeriodSeconds: 35
+      securityContext:
+        runAsNonRoot: true
+        # The image's user (Dockerfile: USER 10001:10001).
+        runAsUser: 10001
+        runAsGroup: 10001
+        seccompProfile:
+          type: RuntimeDefault
+      # Spread the replicas over nodes, so that losing a node costs one pod.
+      topologySpreadConstraints:
+        - maxSkew: 1
+          topologyKey: kubernetes.io/hostname
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels:
+              app.kubernetes.io/name: headeye
+              app.kubernetes.io/component: server
+      containers:
+        - name: headeye-server
+          # kustomization.yaml's images: entry sets the registry and tag.
+          image: headeye:latest
+          imagePullPolicy: IfNotPresent
+          # The image's ENTRYPOINT is headeye-server; these replace its CMD.
+          args:
+            - --listen=0.0.0.0:50051
+            # Per HTTP/2 connection; a client that needs more streams opens
+            # more connections (gRPC does so itself).
+            - --max_concurrent_streams=100
+            # In-flight streams get this long after SIGTERM, then are
+            # cancelled (the CLI resumes them elsewhere from the next frame).
+            - --shutdown_grace=20s
+            # Each connection is closed (GOAWAY) after this age, so clients
+            # re-resolve the headless Service and spread over pods added by a
+            # scale-out instead of staying on the old ones.
+            - --max_connection_age=5m
+            - --log_level=info
+          ports:
+            - name: grpc
+              containerPort: 50051
+              protocol: TCP
+          # Native gRPC probes (Kubernetes 1.24+) ask grpc.health.v1.Health;
+          # the server answers SERVING while up and NOT_SERVING from SIGTERM
+          # on, so a stopping pod leaves the Service's endpoints at once.
+          startupProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 1
+            failureThreshold: 30
+          readinessProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 5
+            timeoutSeconds: 2
+            failureThreshold: 1
+          livenessProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 10
+            timeoutSeconds: 2
+            failureThreshold: 3
+          lifecycle:
+            # Endpoint removal and SIGTERM race each other; the pause keeps
+            # the server accepting calls until the kube-proxies and client
+            # resolvers have dropped the pod.
+            preStop:
+              exec:
+                command: ["sleep", "5"]
+          resources:
+            requests:
+              cpu: 250m
+              memory: 64Mi
+            limits:
+              cpu: "1"
+              memory: 256Mi
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            runAsNonRoot: true
+            privileged: false
+            capabilities:
+              drop: ["ALL"]
