@@ -4,6 +4,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/bvh_writer.h"
+#include "client/gltf_writer.h"
 #include "headeye/model/numbers.h"
 
 namespace headeye::client {
@@ -94,7 +96,7 @@ void AppendCsvRow(const Frame& frame, std::string* out) {
 
 const std::vector<std::string>& FrameFormats() {
   static const std::vector<std::string>* const kFormats =
-      new std::vector<std::string>{"csv", "jsonl"};
+      new std::vector<std::string>{"csv", "jsonl", "gltf", "glb", "bvh"};
   return *kFormats;
 }
 
@@ -104,6 +106,9 @@ absl::StatusOr<std::unique_ptr<FrameWriter>> MakeFrameWriter(
     std::string_view format, std::ostream* out) {
   if (format == "csv") return std::make_unique<CsvWriter>(out);
   if (format == "jsonl") return std::make_unique<JsonlWriter>(out);
+  if (format == "gltf") return MakeGltfWriter(GltfContainer::kJson, out);
+  if (format == "glb") return MakeGltfWriter(GltfContainer::kBinary, out);
+  if (format == "bvh") return MakeBvhWriter(out);
   return absl::InvalidArgumentError(
       absl::StrCat("format must be one of ", absl::StrJoin(FrameFormats(), ", "),
                    "; got '", std::string(format), "'"));
