@@ -215,8 +215,8 @@ void PlanToProto(const GazePlan& plan, double table_fps, v1::GazePlan* proto) {
   proto->set_oculomotor_range_deg(plan.oculomotor_range_deg);
   v1::ModelParameters* parameters = proto->mutable_parameters();
   for (int p = 0; p < kParameterCount; ++p) {
-    (parameters->*kProtoParameterSetters[p])(
-        plan.parameters.*kParameterMembers<double>[p]);
+    (parameters->*kProtoParameterSetters[p])(plan.parameters.*
+                                             kParameterMembers<double>[p]);
   }
   proto->set_table_fps(table_fps);
 }

@@ -1,1 +1,20 @@
-# headeye-server (see issue 3).
+# headeye-server: everything but flags and signals lives in headeye_server
+# so tests and the bench can run the same server in-process.
+find_package(gRPC CONFIG REQUIRED)
+
+add_library(headeye_server
+  server.cc
+  server_options.cc
+  service.cc
+)
+add_library(headeye::server ALIAS headeye_server)
+target_include_directories(headeye_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(headeye_server
+  PUBLIC headeye::wire headeye::model gRPC::grpc++ spdlog::spdlog
+         absl::status absl::statusor absl::strings absl::time
+  PRIVATE gRPC::grpc++_reflection)
+
+add_executable(headeye-server main.cc)
+target_link_libraries(headeye-server PRIVATE headeye_server
+  absl::flags absl::flags_parse absl::flags_usage)
+install(TARGETS headeye-server RUNTIME DESTINATION bin)

@@ -1,0 +1,73 @@
+// Copyright 2026 The headeye Authors.
+//
+// headeye-server minus flag parsing and signals: the gRPC server with the
+// HeadEyeService, the standard health service (grpc.health.v1) and server
+// reflection, and its orderly shutdown. main() fills ServerOptions and
+// calls RunServer; tests and the bench start a HeadEyeServer in-process.
+
+#ifndef HEADEYE_SERVER_SERVER_H_
+#define HEADEYE_SERVER_SERVER_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "grpcpp/grpcpp.h"
+#include "headeye/model/tables.h"
+#include "server/server_options.h"
+#include "server/service.h"
+
+namespace headeye::server {
+
+// The name the service's own health status is kept under, beside the
+// server-wide "" (grpc.health.v1 HealthCheckRequest.service).
+inline constexpr char kServiceName[] = "headeye.v1.HeadEyeService";
+
+// One line describing the model served, for the start-up log: the tables'
+// rows and frame rate and the oculomotor range.
+std::string DescribeModel(const ModelTables& tables);
+
+class HeadEyeServer {
+ public:
+  // Validates `options`, listens and starts serving; health is SERVING for
+  // "" and kServiceName once this returns. Errors: INVALID_ARGUMENT for bad
+  // options (naming the flag), UNAVAILABLE when the address cannot be bound.
+  // `tables` must outlive the server.
+  static absl::StatusOr<std::unique_ptr<HeadEyeServer>> Start(
+      const ServerOptions& options,
+      const ModelTables& tables = DefaultModelTables());
+
+  ~HeadEyeServer();  // Shuts down with no grace if Shutdown was not called.
+
+  // The port bound (the one picked, for "host:0").
+  int port() const { return port_; }
+  const HeadEyeServiceImpl& service() const { return *service_; }
+
+  // The orderly stop: health turns NOT_SERVING, new calls are refused, calls
+  // in flight get `grace` to finish and are cancelled after it. Blocks until
+  // every call is done. Call once, from a normal thread (not a signal
+  // handler, not a gRPC callback).
+  void Shutdown(absl::Duration grace);
+
+ private:
+  HeadEyeServer() = default;
+
+  std::unique_ptr<HeadEyeServiceImpl> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+// What headeye-server does: sets the log level, starts the server, logs one
+// start-up line with the address and the model, writes options.port_file,
+// blocks in `wait_for_stop` (main waits there for SIGTERM or SIGINT), then
+// shuts down with options.shutdown_grace. Returns the process exit code: 0
+// after an orderly stop, 2 for bad options, 1 when the server cannot start.
+int RunServer(const ServerOptions& options,
+              const std::function<void()>& wait_for_stop);
+
+}  // namespace headeye::server
+
+#endif  // HEADEYE_SERVER_SERVER_H_
