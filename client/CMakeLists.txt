@@ -18,6 +18,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 target_link_libraries(headeye_cli PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 
+# The remote back end and `headeye health`: gRPC to a headeye-server.
+find_package(gRPC CONFIG REQUIRED)
+add_library(headeye_remote health.cc remote_backend.cc)
+target_link_libraries(headeye_remote PUBLIC headeye_cli headeye::wire gRPC::grpc++
+  absl::strings absl::time)
+
 add_executable(headeye main.cc)
-target_link_libraries(headeye PRIVATE headeye_cli absl::flags absl::flags_parse absl::flags_usage)
+target_link_libraries(headeye PRIVATE headeye_cli headeye_remote absl::flags absl::flags_parse absl::flags_usage)
 install(TARGETS headeye RUNTIME DESTINATION bin)

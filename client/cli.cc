@@ -127,6 +127,30 @@ void AppendPart(std::string* out, const char* name, const PartPlan& part,
   out->append(last ? "}\n" : "},\n");
 }
 
+// `headeye health`: the server's status on `out`, kExitOk only for
+// SERVING (what a probe or a start-up script waits for).
+int Health(const CliOptions& options, const HealthChecker& check_health,
+           std::ostream& out, std::ostream& err) {
+  if (options.local) {
+    return ReportError(absl::InvalidArgumentError(
+                           "--local: health asks a server; pass --target "
+                           "instead"),
+                       err);
+  }
+  if (!check_health) {
+    return ReportError(
+        absl::UnimplementedError("health: no remote back end in this build"),
+        err);
+  }
+  absl::StatusOr<std::string> status = check_health(options.remote);
+  if (!status.ok()) return ReportError(status.status(), err);
+  out << *status << "\n";
+  out.flush();
+  if (*status == "SERVING") return kExitOk;
+  err << "headeye: " << options.remote.target << " is " << *status << "\n";
+  return kExitFailure;
+}
+
 }  // namespace
 
 std::string FlagForField(const std::string& field) {
@@ -217,7 +241,11 @@ std::string PlanToJson(const GazePlan& plan) {
 }
 
 int RunCli(const CliOptions& options, const BackendFactory& make_backend,
-           std::ostream& out, std::ostream& err) {
+           std::ostream& out, std::ostream& err,
+           const HealthChecker& check_health) {
+  if (options.command == "health") {
+    return Health(options, check_health, out, err);
+  }
   if (options.command != "synth" && options.command != "plan") {
     return ReportError(
         absl::InvalidArgumentError(absl::StrCat(

@@ -57,10 +57,18 @@ absl::StatusOr<GazeRequest> BuildRequest(const RequestFlags& flags);
 using BackendFactory = std::function<absl::StatusOr<std::unique_ptr<Backend>>(
     const CliOptions& options)>;
 
+// Answers `headeye health`: the server's grpc.health.v1 status ("SERVING",
+// "NOT_SERVING", ...) or the call's error. Tests can substitute their own.
+using HealthChecker =
+    std::function<absl::StatusOr<std::string>(const RemoteOptions& remote)>;
+
 // Runs `options.command`, writing results to `out` (or options.out) and one
-// line per error to `err`. Returns a kExit* code.
+// line per error to `err`. Returns a kExit* code. `health` prints the
+// status from `check_health` and exits kExitOk only for SERVING; without a
+// checker it is a usage error.
 int RunCli(const CliOptions& options, const BackendFactory& make_backend,
-           std::ostream& out, std::ostream& err);
+           std::ostream& out, std::ostream& err,
+           const HealthChecker& check_health = nullptr);
 
 // The plan as one JSON object (pretty-printed, newline-terminated); every
 // number in shortest round-trip form, times in seconds, angles in degrees.

@@ -15,6 +15,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/cli.h"
+#include "client/health.h"
+#include "client/remote_backend.h"
+#include "common/flag_names.h"
 
 ABSL_FLAG(std::optional<double>, angle, std::nullopt,
           "Target yaw in degrees, [-90, 90]; positive and negative are "
@@ -40,6 +43,16 @@ ABSL_FLAG(std::string, out, "",
           "complete. Empty: standard output.");
 ABSL_FLAG(bool, local, false,
           "Evaluate the model in-process instead of calling a server.");
+ABSL_FLAG(std::string, target, "127.0.0.1:50051",
+          "The headeye-server to call (without --local): host:port, "
+          "dns:///name:port, or ipv4:host:port,host:port (round_robin).");
+ABSL_FLAG(absl::Duration, deadline, absl::Seconds(30),
+          "Deadline of each call to the server (each attempt of a resumed "
+          "stream gets its own), e.g. 30s, 500ms; > 0.");
+ABSL_FLAG(int, max_retries, 5,
+          "When a stream breaks with UNAVAILABLE (server restarted), "
+          "reconnect and resume from the next frame up to this many times in "
+          "a row without progress (backoff 100 ms doubling to 2 s); >= 0.");
 
 namespace {
 
@@ -51,32 +64,23 @@ constexpr char kUsage[] =
     "         [--format csv|jsonl] [--out FILE]   write the clip's frames\n"
     "  plan   --local --angle DEG --display-time S --fps HZ [--mode M]\n"
     "         print the plan (timeline, parameters, frame count) as JSON\n"
+    "  health [--target HOST:PORT]   print the server's grpc.health.v1 status;\n"
+    "         exit 0 only when it is SERVING\n"
+    "\n"
+    "Without --local, commands call the headeye-server at --target (default\n"
+    "127.0.0.1:50051), each call with --deadline (30s); a stream broken by\n"
+    "UNAVAILABLE resumes at the next frame (--max-retries, 5).\n"
     "\n"
     "Exit status: 0 success, 1 the call or the output failed, 2 bad flags\n"
     "or input (one line on stderr names the flag and its range).";
-
-// absl spells flags with underscores; the CLI documents them with dashes
-// (--display-time), so the names (not the values) are rewritten first.
-std::vector<std::string> NormalizeFlagNames(int argc, char** argv) {
-  std::vector<std::string> args(argv, argv + argc);
-  for (size_t i = 1; i < args.size(); ++i) {
-    std::string& arg = args[i];
-    if (arg == "--") break;
-    if (arg.size() < 3 || arg[0] != '-') continue;
-    const size_t name_begin = arg[1] == '-' ? 2 : 1;
-    const size_t name_end = std::min(arg.find('='), arg.size());
-    for (size_t k = name_begin; k < name_end; ++k) {
-      if (arg[k] == '-') arg[k] = '_';
-    }
-  }
-  return args;
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
-  std::vector<std::string> args = NormalizeFlagNames(argc, argv);
+  // The CLI documents its flags with dashes (--display-time); absl spells
+  // them with underscores.
+  std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
   std::vector<char*> arg_pointers;
   for (std::string& arg : args) arg_pointers.push_back(arg.data());
   std::vector<char*> positional = absl::ParseCommandLine(
@@ -95,14 +99,20 @@ int main(int argc, char** argv) {
   options.request.mode = absl::GetFlag(FLAGS_mode);
   options.request.start_frame = absl::GetFlag(FLAGS_start_frame);
   options.local = absl::GetFlag(FLAGS_local);
+  options.remote.target = absl::GetFlag(FLAGS_target);
+  options.remote.deadline = absl::GetFlag(FLAGS_deadline);
+  options.remote.max_retries = absl::GetFlag(FLAGS_max_retries);
   options.format = absl::GetFlag(FLAGS_format);
   options.out = absl::GetFlag(FLAGS_out);
 
   auto make_backend = [](const headeye::client::CliOptions& o)
       -> absl::StatusOr<std::unique_ptr<headeye::client::Backend>> {
     if (o.local) return headeye::client::MakeLocalBackend();
-    return absl::UnimplementedError(
-        "--local: the remote back end is not built yet; pass --local");
+    return headeye::client::MakeRemoteBackend(o.remote);
   };
-  return headeye::client::RunCli(options, make_backend, std::cout, std::cerr);
+  auto check_health = [](const headeye::client::RemoteOptions& remote) {
+    return headeye::client::CheckHealth(remote);
+  };
+  return headeye::client::RunCli(options, make_backend, std::cout, std::cerr,
+                                 check_health);
 }

@@ -112,12 +112,13 @@ class HeadEyeServiceImpl::FrameStream final
           "{:.3f} ms",
           id_, peer_, description_, generated, first_, next_, ms);
     } else {
+      // Frames generated of those asked for: how early generation stopped.
       spdlog::warn(
-          "Synthesize #{} from {} ({}) failed: {}: {}; {} frames generated of "
-          "{} after {:.3f} ms",
+          "Synthesize #{} from {} ({}) failed: {}: {}; {} of {} frames "
+          "generated after {:.3f} ms",
           id_, peer_, description_, absl::StatusCodeToString(outcome_.code()),
           std::string(outcome_.message()), generated,
-          plan_.frame_count > first_ ? plan_.frame_count - first_ : 0, ms);
+          plan_.frame_count - first_, ms);
     }
     service_->streams_in_flight_.fetch_sub(1, std::memory_order_relaxed);
     delete this;

@@ -1,0 +1,41 @@
+// Copyright 2026 The headeye Authors.
+
+#include "client/health.h"
+
+#include <chrono>
+
+#include "absl/time/time.h"
+#include "client/remote_backend.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "proto/wire.h"
+
+namespace headeye::client {
+
+absl::StatusOr<std::string> CheckHealth(const RemoteOptions& options,
+                                        const std::string& service) {
+  if (options.target.empty()) {
+    return absl::InvalidArgumentError(
+        "--target: required (host:port of a headeye-server)");
+  }
+  if (options.deadline <= absl::ZeroDuration() ||
+      options.deadline == absl::InfiniteDuration()) {
+    return absl::InvalidArgumentError(
+        "--deadline: must be a finite duration > 0 (e.g. 30s)");
+  }
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(options));
+  grpc::ClientContext context;
+  context.set_deadline(
+      std::chrono::system_clock::now() +
+      std::chrono::microseconds(absl::ToInt64Microseconds(options.deadline)));
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(service);
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = stub->Check(&context, request, &response);
+  if (!status.ok()) {
+    return wire::FromGrpcStatus(status, context.GetServerTrailingMetadata());
+  }
+  return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(
+      response.status());
+}
+
+}  // namespace headeye::client
