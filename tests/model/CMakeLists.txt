@@ -1,1 +1,16 @@
-# placeholder
+# The model library's suites: the invalid-input matrix, values worked out by
+# hand (figure 9, the rows, clamping, X = 0 and +-90, both modes), every
+# property of model-spec section 6 over a sweep, and the plan mechanics.
+add_executable(headeye_model_test
+  validation_test.cc
+  paper_values_test.cc
+  gaze_locked_values_test.cc
+  properties_test.cc
+  plan_test.cc
+  numbers_test.cc
+)
+target_link_libraries(headeye_model_test PRIVATE headeye_test_support GTest::gtest_main)
+gtest_discover_tests(headeye_model_test
+  TEST_PREFIX "model."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS model)
