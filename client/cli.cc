@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/frame_writer.h"
+#include "client/plot.h"
 #include "headeye/model/numbers.h"
 
 namespace headeye::client {
@@ -102,6 +103,42 @@ absl::Status Synth(const CliOptions& options, const GazeRequest& request,
   if (!streamed.ok()) return WithFlag(streamed);
   if (absl::Status s = (*writer)->Finish(); !s.ok()) return s;
   return file.has_value() ? file->Commit() : absl::OkStatus();
+}
+
+// `headeye plot`: fetches the curves of the request (or of both modes)
+// through the back end and draws them to --out, whose extension picks SVG
+// or PNG.
+absl::Status Plot(const CliOptions& options, const GazeRequest& request,
+                  Backend& backend) {
+  if (options.out.empty()) {
+    return absl::InvalidArgumentError(
+        "--out: required for plot (FILE.svg or FILE.png)");
+  }
+  absl::StatusOr<PlotImageFormat> format = PlotFormatForPath(options.out);
+  if (!format.ok()) return format.status();
+  std::vector<GazeRequest> requests = {request};
+  if (options.compare_modes) {
+    requests = {request, request};
+    requests[0].mode = SynthesisMode::kGazeLocked;
+    requests[1].mode = SynthesisMode::kPaper;
+  }
+  std::vector<PlotCurves> panels;
+  for (const GazeRequest& r : requests) {
+    absl::StatusOr<PlotCurves> curves =
+        FetchCurves(backend, r, options.request.start_frame);
+    if (!curves.ok()) return WithFlag(curves.status());
+    panels.push_back(*std::move(curves));
+  }
+  PlotOptions plot_options;
+  plot_options.title = PlotTitle(request, !options.compare_modes);
+  OutputFile file(options.out);
+  absl::StatusOr<std::ostream*> opened = file.Open();
+  if (!opened.ok()) return opened.status();
+  if (absl::Status s = RenderPlot(panels, plot_options, *format, *opened);
+      !s.ok()) {
+    return s;
+  }
+  return file.Commit();
 }
 
 void AppendJsonNumber(std::string* out, double value) {
@@ -246,11 +283,12 @@ int RunCli(const CliOptions& options, const BackendFactory& make_backend,
   if (options.command == "health") {
     return Health(options, check_health, out, err);
   }
-  if (options.command != "synth" && options.command != "plan") {
+  if (options.command != "synth" && options.command != "plan" &&
+      options.command != "plot") {
     return ReportError(
         absl::InvalidArgumentError(absl::StrCat(
             "unknown command '", options.command,
-            "'; expected synth or plan (see headeye --help)")),
+            "'; expected synth, plan, plot or health (see headeye --help)")),
         err);
   }
   absl::StatusOr<GazeRequest> request = BuildRequest(options.request);
@@ -264,6 +302,10 @@ int RunCli(const CliOptions& options, const BackendFactory& make_backend,
     out << PlanToJson(*plan);
     out.flush();
     return kExitOk;
+  }
+  if (options.command == "plot") {
+    absl::Status s = Plot(options, *request, **backend);
+    return s.ok() ? kExitOk : ReportError(s, err);
   }
   absl::Status s = Synth(options, *request, **backend, out);
   return s.ok() ? kExitOk : ReportError(s, err);

@@ -35,12 +35,15 @@ struct RequestFlags {
 };
 
 struct CliOptions {
-  std::string command;  // "synth", "plan" or "health".
+  std::string command;  // "synth", "plan", "plot" or "health".
   RequestFlags request;
   bool local = false;   // --local: the model in-process, no server.
   RemoteOptions remote;
   std::string format = "csv";  // --format, see FrameFormats().
   std::string out;             // --out; empty = standard output.
+  // plot --compare-modes: draw GAZE_LOCKED and PAPER side by side (--mode
+  // is then ignored).
+  bool compare_modes = false;
 };
 
 // The CLI flag that sets a model field ("angle_deg" -> "--angle").

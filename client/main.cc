@@ -36,11 +36,17 @@ ABSL_FLAG(uint32_t, start_frame, 0,
           "First frame to output, 0-based, < the clip's frame count N.");
 ABSL_FLAG(std::string, format, "csv",
           "Output format: csv (header index,time_s,head_yaw_deg,eye_yaw_deg,"
-          "gaze_yaw_deg,eye_phase,head_phase) or jsonl (one JSON object per "
-          "frame). Numbers are in shortest round-trip form.");
+          "gaze_yaw_deg,eye_phase,head_phase), jsonl (one JSON object per "
+          "frame; numbers in shortest round-trip form), gltf (glTF 2.0 JSON, "
+          "buffer embedded), glb (binary glTF; needs --out) or bvh (Biovision "
+          "hierarchy, centimetres). glTF/BVH: nodes head, leftEye, rightEye, "
+          "Y up, facing +Z, yaw about +Y; see docs/export.md.");
 ABSL_FLAG(std::string, out, "",
           "Output file; written under a temporary name and renamed when "
           "complete. Empty: standard output.");
+ABSL_FLAG(bool, compare_modes, false,
+          "plot: draw gaze_locked and paper side by side, sharing the yaw "
+          "axis (--mode is ignored).");
 ABSL_FLAG(bool, local, false,
           "Evaluate the model in-process instead of calling a server.");
 ABSL_FLAG(std::string, target, "127.0.0.1:50051",
@@ -61,9 +67,13 @@ constexpr char kUsage[] =
     "\n"
     "Commands:\n"
     "  synth  --local --angle DEG --display-time S --fps HZ [--mode M]\n"
-    "         [--format csv|jsonl] [--out FILE]   write the clip's frames\n"
+    "         [--format csv|jsonl|gltf|glb|bvh] [--out FILE]\n"
+    "         write the clip's frames (glb needs --out)\n"
     "  plan   --local --angle DEG --display-time S --fps HZ [--mode M]\n"
     "         print the plan (timeline, parameters, frame count) as JSON\n"
+    "  plot   --local --angle DEG --display-time S --fps HZ [--mode M]\n"
+    "         [--compare-modes] --out FILE.svg|FILE.png\n"
+    "         draw head, eye and gaze yaw against time with the phases\n"
     "  health [--target HOST:PORT]   print the server's grpc.health.v1 status;\n"
     "         exit 0 only when it is SERVING\n"
     "\n"
@@ -86,8 +96,8 @@ int main(int argc, char** argv) {
   std::vector<char*> positional = absl::ParseCommandLine(
       static_cast<int>(arg_pointers.size()), arg_pointers.data());
   if (positional.size() != 2) {
-    std::cerr << "headeye: expected one command (synth or plan); see "
-                 "headeye --help\n";
+    std::cerr << "headeye: expected one command (synth, plan, plot or health); "
+                 "see headeye --help\n";
     return headeye::client::kExitUsage;
   }
   headeye::client::CliOptions options;
@@ -104,6 +114,7 @@ int main(int argc, char** argv) {
   options.remote.max_retries = absl::GetFlag(FLAGS_max_retries);
   options.format = absl::GetFlag(FLAGS_format);
   options.out = absl::GetFlag(FLAGS_out);
+  options.compare_modes = absl::GetFlag(FLAGS_compare_modes);
 
   auto make_backend = [](const headeye::client::CliOptions& o)
       -> absl::StatusOr<std::unique_ptr<headeye::client::Backend>> {

@@ -28,7 +28,7 @@ constexpr double kDataWidth = 700;
 constexpr double kDataHeight = 360;
 constexpr double kLeftMargin = 84;
 constexpr double kPanelGap = 90;
-constexpr double kLegendWidth = 215;
+constexpr double kLegendWidth = 225;
 constexpr double kTitleHeight = 46;
 constexpr double kSubtitleHeight = 26;
 constexpr double kTickLabelBaseline = 20;  // Below the data area.
@@ -296,7 +296,7 @@ void DrawLegend(cairo_t* cr, double x, double y) {
   y += 6;
   const std::pair<Rgb, const char*> bands[] = {
       {kSaccadeBand, "eye saccade"},
-      {kVorBand, "eye VOR (counter-rotation)"},
+      {kVorBand, "eye VOR (eye turns back)"},
       {kHeadMovementBand, "head movement"},
       {kQuietBand, "latency / fixation / hold"},
   };

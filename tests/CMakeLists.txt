@@ -6,3 +6,4 @@ target_link_libraries(headeye_test_support INTERFACE headeye::model GTest::gtest
 include(GoogleTest)
 add_subdirectory(model)
 add_subdirectory(cli)
+add_subdirectory(export)

@@ -1,0 +1,405 @@
+// Copyright 2026 The headeye Authors.
+//
+// The glTF, GLB and BVH writers in-process: the file's structure (nodes,
+// hierarchy, offsets, channels, sampler settings, header lines), every key
+// against the model's frames, their errors, and the CLI's handling of the
+// formats (binary needs --out, text goes to stdout, the back end is only
+// reached through the Backend interface).
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "client/backend.h"
+#include "client/bvh_writer.h"
+#include "client/cli.h"
+#include "client/export_rig.h"
+#include "client/frame_writer.h"
+#include "client/gltf_writer.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/export/export_test_util.h"
+#include "tests/support/tolerance.h"
+
+// The same configuration as client/gltf_writer.cc, which compiles the
+// implementation this test links against (the reader side of TinyGLTF).
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+namespace headeye::testing {
+namespace {
+
+using client::FrameWriter;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const ExportCase kPaper = {"paper", 55, 2.0, 30, SynthesisMode::kPaper, 0};
+const ExportCase kLockedFrom7 = {
+    "locked", -40, 1.25, 24, SynthesisMode::kGazeLocked, 7};
+
+// Runs `writer` over the case's frames; returns what it wrote.
+std::string WriteClip(FrameWriter& writer, const ExportCase& c,
+                      std::ostringstream& out) {
+  EXPECT_TRUE(writer.Begin(c.Request()).ok());
+  for (const Frame& f : ReferenceFrames(c)) EXPECT_TRUE(writer.Write(f).ok());
+  EXPECT_TRUE(writer.Finish().ok());
+  return out.str();
+}
+
+std::string WriteGltf(client::GltfContainer container, const ExportCase& c) {
+  std::ostringstream out;
+  auto writer = client::MakeGltfWriter(container, &out);
+  return WriteClip(*writer, c, out);
+}
+
+std::string WriteBvh(const ExportCase& c) {
+  std::ostringstream out;
+  auto writer = client::MakeBvhWriter(&out);
+  return WriteClip(*writer, c, out);
+}
+
+// The floats of `accessor` (tightly packed FLOAT data).
+std::vector<float> AccessorFloats(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors[index];
+  const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
+  const std::vector<unsigned char>& data = m.buffers[v.buffer].data;
+  const size_t components = a.type == TINYGLTF_TYPE_VEC4 ? 4 : 1;
+  std::vector<float> out(a.count * components);
+  std::memcpy(out.data(), data.data() + v.byteOffset + a.byteOffset,
+              out.size() * sizeof(float));
+  return out;
+}
+
+// Checks the model against the case's frames.
+void ExpectGltfModel(const tinygltf::Model& m, const ExportCase& c) {
+  const std::vector<Frame> frames = ReferenceFrames(c);
+  EXPECT_EQ(m.asset.version, "2.0");
+  ASSERT_EQ(m.nodes.size(), 3u);
+  EXPECT_EQ(m.nodes[0].name, "head");
+  EXPECT_EQ(m.nodes[1].name, "leftEye");
+  EXPECT_EQ(m.nodes[2].name, "rightEye");
+  EXPECT_EQ(m.nodes[0].children, (std::vector<int>{1, 2}));
+  EXPECT_TRUE(m.nodes[0].translation.empty());  // At the origin.
+  EXPECT_EQ(m.nodes[1].translation,
+            std::vector<double>(std::begin(client::kLeftEyeOffsetM),
+                                std::end(client::kLeftEyeOffsetM)));
+  EXPECT_EQ(m.nodes[2].translation,
+            std::vector<double>(std::begin(client::kRightEyeOffsetM),
+                                std::end(client::kRightEyeOffsetM)));
+  ASSERT_EQ(m.scenes.size(), 1u);
+  EXPECT_EQ(m.scenes[0].nodes, std::vector<int>{0});
+
+  ASSERT_EQ(m.animations.size(), 1u);
+  const tinygltf::Animation& anim = m.animations[0];
+  ASSERT_EQ(anim.channels.size(), 3u);
+  for (int node = 0; node < 3; ++node) {
+    SCOPED_TRACE(m.nodes[node].name);
+    const tinygltf::AnimationChannel& ch = anim.channels[node];
+    EXPECT_EQ(ch.target_node, node);
+    EXPECT_EQ(ch.target_path, "rotation");
+    const tinygltf::AnimationSampler& s = anim.samplers[ch.sampler];
+    EXPECT_EQ(s.interpolation, "LINEAR");
+    const std::vector<float> times = AccessorFloats(m, s.input);
+    const std::vector<float> quats = AccessorFloats(m, s.output);
+    ASSERT_EQ(times.size(), frames.size());
+    ASSERT_EQ(quats.size(), 4 * frames.size());
+    EXPECT_EQ(m.accessors[s.input].minValues,
+              std::vector<double>{static_cast<double>(times.front())});
+    EXPECT_EQ(m.accessors[s.input].maxValues,
+              std::vector<double>{static_cast<double>(times.back())});
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
+      ASSERT_EQ(times[i], static_cast<float>(f.index / c.fps)) << i;
+      const float* q = &quats[4 * i];
+      EXPECT_EQ(q[0], 0.0f);
+      EXPECT_EQ(q[2], 0.0f);
+      const double norm = std::sqrt(double{q[1]} * q[1] + double{q[3]} * q[3]);
+      ASSERT_TRUE(Near(norm, 1.0, 1e-6, "quaternion norm"));
+      const double yaw = 2 * std::atan2(q[1], q[3]) * 180 / M_PI;
+      const double expected = node == 0 ? f.head_yaw_deg : f.eye_yaw_deg;
+      ASSERT_TRUE(Near(yaw, expected, kExportDeg,
+                       "yaw of frame " + std::to_string(f.index)));
+    }
+  }
+}
+
+TEST(GltfWriterTest, JsonEmbedsTheBufferAndReadsBackTheFrames) {
+  for (const ExportCase& c : {kPaper, kLockedFrom7}) {
+    SCOPED_TRACE(c.name);
+    const std::string text = WriteGltf(client::GltfContainer::kJson, c);
+    EXPECT_THAT(text, StartsWith("{"));
+    EXPECT_THAT(text, HasSubstr("\"uri\": \"data:application/octet-stream;"
+                                "base64,"));
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(
+        loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
+                                   static_cast<unsigned int>(text.size()), ""))
+        << err;
+    ExpectGltfModel(model, c);
+  }
+}
+
+TEST(GltfWriterTest, GlbIsBinaryAndReadsBackTheFrames) {
+  for (const ExportCase& c : {kPaper, kLockedFrom7}) {
+    SCOPED_TRACE(c.name);
+    const std::string bytes = WriteGltf(client::GltfContainer::kBinary, c);
+    ASSERT_GE(bytes.size(), 12u);
+    EXPECT_EQ(bytes.substr(0, 4), "glTF");
+    uint32_t version = 0, length = 0;
+    std::memcpy(&version, bytes.data() + 4, 4);
+    std::memcpy(&length, bytes.data() + 8, 4);
+    EXPECT_EQ(version, 2u);
+    EXPECT_EQ(length, bytes.size());
+    EXPECT_EQ(bytes.find("data:application"), std::string::npos);
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadBinaryFromMemory(
+        &model, &err, &warn,
+        reinterpret_cast<const unsigned char*>(bytes.data()),
+        static_cast<unsigned int>(bytes.size()), ""))
+        << err;
+    ExpectGltfModel(model, c);
+  }
+}
+
+TEST(GltfWriterTest, RecordsTheRequestInAssetExtras) {
+  const std::string text =
+      WriteGltf(client::GltfContainer::kJson, kLockedFrom7);
+  EXPECT_THAT(text, HasSubstr("\"mode\": \"GAZE_LOCKED\""));
+  EXPECT_THAT(text, HasSubstr("\"angle_deg\": -40.0"));
+  EXPECT_THAT(text, HasSubstr("\"start_frame\": 7"));
+}
+
+TEST(BvhWriterTest, HierarchyHasTheDocumentedJointsChannelsAndOffsets) {
+  const std::string text = WriteBvh(kPaper);
+  const std::string hierarchy =
+      "HIERARCHY\n"
+      "ROOT head\n"
+      "{\n"
+      "\tOFFSET 0.000000 0.000000 0.000000\n"
+      "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n"
+      "\tJOINT leftEye\n"
+      "\t{\n"
+      "\t\tOFFSET 3.200000 7.500000 8.500000\n"
+      "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tEnd Site\n"
+      "\t\t{\n"
+      "\t\t\tOFFSET 0.000000 0.000000 1.200000\n"
+      "\t\t}\n"
+      "\t}\n"
+      "\tJOINT rightEye\n"
+      "\t{\n"
+      "\t\tOFFSET -3.200000 7.500000 8.500000\n"
+      "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tEnd Site\n"
+      "\t\t{\n"
+      "\t\t\tOFFSET 0.000000 0.000000 1.200000\n"
+      "\t\t}\n"
+      "\t}\n"
+      "}\n"
+      "MOTION\n"
+      "Frames: 61\n"
+      "Frame Time: 0.033333333\n";
+  EXPECT_THAT(text, StartsWith(hierarchy));
+}
+
+TEST(BvhWriterTest, OneMotionLinePerFrameWithTheYawInY) {
+  for (const ExportCase& c : {kPaper, kLockedFrom7}) {
+    SCOPED_TRACE(c.name);
+    const std::vector<Frame> frames = ReferenceFrames(c);
+    const std::string text = WriteBvh(c);
+    const size_t motion = text.find("MOTION\n");
+    ASSERT_NE(motion, std::string::npos);
+    std::vector<std::string> lines = absl::StrSplit(text.substr(motion), '\n');
+    ASSERT_EQ(lines.back(), "");  // Newline-terminated.
+    lines.pop_back();
+    ASSERT_EQ(lines.size(), 3 + frames.size());
+    EXPECT_EQ(lines[1], "Frames: " + std::to_string(frames.size()));
+    double frame_time = 0;
+    ASSERT_TRUE(absl::SimpleAtod(lines[2].substr(12), &frame_time));
+    EXPECT_TRUE(Near(frame_time, 1 / c.fps, 5e-10, "Frame Time"));
+    for (size_t i = 0; i < frames.size(); ++i) {
+      std::vector<std::string> fields = absl::StrSplit(lines[3 + i], ' ');
+      ASSERT_EQ(fields.size(), 12u) << lines[3 + i];
+      std::vector<double> v(12);
+      for (int k = 0; k < 12; ++k) {
+        ASSERT_TRUE(absl::SimpleAtod(fields[k], &v[k])) << fields[k];
+        EXPECT_THAT(fields[k], ::testing::Not(StartsWith("-0.000000")));
+      }
+      // Position (cm), then Z, X, Y rotation per joint: head, leftEye,
+      // rightEye.
+      for (int k : {0, 1, 2, 3, 4, 6, 7, 9, 10}) EXPECT_EQ(v[k], 0.0) << k;
+      const std::string at = "frame " + std::to_string(frames[i].index);
+      ASSERT_TRUE(Near(v[5], frames[i].head_yaw_deg, 5e-7, at));
+      ASSERT_TRUE(Near(v[8], frames[i].eye_yaw_deg, 5e-7, at));
+      ASSERT_TRUE(Near(v[11], frames[i].eye_yaw_deg, 5e-7, at));
+    }
+  }
+}
+
+TEST(ExportWriterTest, RejectsMisuseAndReportsStreamFailure) {
+  for (const std::string format : {"gltf", "glb", "bvh"}) {
+    SCOPED_TRACE(format);
+    std::ostringstream out;
+    auto make = [&]() { return *client::MakeFrameWriter(format, &out); };
+    const std::vector<Frame> frames = ReferenceFrames(kPaper);
+
+    auto empty = make();
+    ASSERT_TRUE(empty->Begin(kPaper.Request()).ok());
+    EXPECT_EQ(empty->Finish().code(), absl::StatusCode::kFailedPrecondition);
+    EXPECT_EQ(out.str(), "");  // Nothing half-written.
+
+    auto before_begin = make();
+    EXPECT_EQ(before_begin->Write(frames[0]).code(),
+              absl::StatusCode::kFailedPrecondition);
+
+    auto gap = make();
+    ASSERT_TRUE(gap->Begin(kPaper.Request()).ok());
+    ASSERT_TRUE(gap->Write(frames[0]).ok());
+    const absl::Status skipped = gap->Write(frames[2]);
+    EXPECT_EQ(skipped.code(), absl::StatusCode::kInternal);
+    EXPECT_THAT(std::string(skipped.message()), HasSubstr("out of order"));
+
+    std::ostringstream broken;
+    broken.setstate(std::ios::badbit);
+    auto failing = *client::MakeFrameWriter(format, &broken);
+    ASSERT_TRUE(failing->Begin(kPaper.Request()).ok());
+    for (const Frame& f : frames) ASSERT_TRUE(failing->Write(f).ok());
+    EXPECT_EQ(failing->Finish().code(), absl::StatusCode::kDataLoss);
+  }
+}
+
+TEST(ExportFormatsTest, AreListedAndOnlyGlbIsBinary) {
+  EXPECT_THAT(client::FrameFormats(),
+              ::testing::ElementsAre("csv", "jsonl", "gltf", "glb", "bvh"));
+  EXPECT_TRUE(client::IsBinaryFormat("glb"));
+  for (const char* text : {"csv", "jsonl", "gltf", "bvh"}) {
+    EXPECT_FALSE(client::IsBinaryFormat(text)) << text;
+  }
+  std::ostringstream out;
+  const auto unknown = client::MakeFrameWriter("fbx", &out);
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(unknown.status().message()),
+              HasSubstr("csv, jsonl, gltf, glb, bvh"));
+}
+
+// A back end that forwards to the in-process model and counts the calls,
+// standing in for any Backend (the remote one included): the CLI must reach
+// frames only through the interface.
+class CountingBackend : public client::Backend {
+ public:
+  explicit CountingBackend(int* calls, absl::Status fail_with = {})
+      : inner_(client::MakeLocalBackend()), calls_(calls), fail_(fail_with) {}
+  absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
+                          const client::FrameSink& sink) override {
+    ++*calls_;
+    if (!fail_.ok()) {
+      // Deliver a few frames, then break, like a dropped stream.
+      int sent = 0;
+      absl::Status s = inner_->Synthesize(request, start_frame,
+                                          [&](const Frame& f) -> absl::Status {
+                                            if (sent++ == 3) return fail_;
+                                            return sink(f);
+                                          });
+      return s;
+    }
+    return inner_->Synthesize(request, start_frame, sink);
+  }
+  absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
+    ++*calls_;
+    return inner_->Plan(request);
+  }
+
+ private:
+  std::unique_ptr<client::Backend> inner_;
+  int* calls_;
+  absl::Status fail_;
+};
+
+client::CliOptions SynthOptions(const std::string& format,
+                                const std::string& out) {
+  client::CliOptions o;
+  o.command = "synth";
+  o.request.angle_deg = 55;
+  o.request.display_time_s = 2.0;
+  o.request.fps = 30;
+  o.request.mode = "paper";
+  o.format = format;
+  o.out = out;
+  return o;
+}
+
+TEST(ExportCliTest, GlbNeedsOutAndTextFormatsGoToStdout) {
+  int calls = 0;
+  auto factory = [&](const client::CliOptions&)
+      -> absl::StatusOr<std::unique_ptr<client::Backend>> {
+    return std::make_unique<CountingBackend>(&calls);
+  };
+  std::ostringstream out, err;
+  EXPECT_EQ(client::RunCli(SynthOptions("glb", ""), factory, out, err),
+            client::kExitUsage);
+  EXPECT_EQ(err.str(), "headeye: --out: required for the binary format glb\n");
+  EXPECT_EQ(out.str(), "");
+
+  for (const char* format : {"gltf", "bvh"}) {
+    std::ostringstream text, text_err;
+    EXPECT_EQ(client::RunCli(SynthOptions(format, ""), factory, text, text_err),
+              client::kExitOk)
+        << text_err.str();
+    EXPECT_THAT(
+        text.str(),
+        StartsWith(std::string(format) == "bvh" ? "HIERARCHY\n" : "{\n"));
+  }
+  EXPECT_EQ(calls, 2);  // One Synthesize per successful run, nothing else.
+}
+
+TEST(ExportCliTest, WritesGlbToOutAndLeavesNothingWhenTheStreamBreaks) {
+  ScratchDir dir;
+  ASSERT_TRUE(dir.ok());
+  int calls = 0;
+  auto good = [&](const client::CliOptions&)
+      -> absl::StatusOr<std::unique_ptr<client::Backend>> {
+    return std::make_unique<CountingBackend>(&calls);
+  };
+  std::ostringstream out, err;
+  const std::string path = dir.File("clip.glb");
+  ASSERT_EQ(client::RunCli(SynthOptions("glb", path), good, out, err),
+            client::kExitOk)
+      << err.str();
+  EXPECT_EQ(ReadFile(path).substr(0, 4), "glTF");
+  EXPECT_EQ(out.str(), "");
+
+  auto broken = [&](const client::CliOptions&)
+      -> absl::StatusOr<std::unique_ptr<client::Backend>> {
+    return std::make_unique<CountingBackend>(
+        &calls, absl::UnavailableError("connection reset"));
+  };
+  const std::string lost = dir.File("lost.gltf");
+  std::ostringstream err2;
+  EXPECT_EQ(client::RunCli(SynthOptions("gltf", lost), broken, out, err2),
+            client::kExitFailure);
+  EXPECT_THAT(err2.str(), HasSubstr("UNAVAILABLE: connection reset"));
+  // No file at all (not a truncated one), and no temporary left behind.
+  EXPECT_FALSE(std::filesystem::exists(lost));
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.File(""))) {
+    EXPECT_EQ(e.path().filename(), "clip.glb");
+    ++entries;
+  }
+  EXPECT_EQ(entries, 1);
+}
+
+}  // namespace
+}  // namespace headeye::testing
