@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 # Build: compiler, CMake, abseil, gRPC (libgrpc++-dev does not pull in the
 # protoc plugin or libprotobuf-dev, and gRPC's CMake config fails without the
 # plugin, so both are named), spdlog, fmt, the test and benchmark libraries.
-# Export and plot: tinygltf (+ nlohmann json), PLplot with its cairo driver.
+# Export and plot: tinygltf (header-only, on nlohmann json), cairo (SVG and
+# PNG) with a font for the plot's text.
 # Tests: Python gRPC for the independent client, YAML for the manifests,
 # Node for the npm tools. Image: buildah, podman, debootstrap.
 packages=(
@@ -18,7 +19,7 @@ packages=(
   libabsl-dev libgrpc++-dev libgrpc-dev protobuf-compiler protobuf-compiler-grpc
   libprotobuf-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtinygltf-dev nlohmann-json3-dev libplplot-dev plplot-driver-cairo libcairo2-dev
+  libtinygltf-dev nlohmann-json3-dev libcairo2-dev fonts-dejavu-core
   python3 python3-grpcio python3-protobuf python3-yaml
   nodejs npm
   buildah podman debootstrap
