@@ -10,9 +10,14 @@ namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
 
-// g(u; a, b) of model-spec D4; Shape() below is the public spelling.
+// g(u; a, b) = e^(a (u - 1)) sin(pi u / 2)^b of model-spec D4, computed as
+// e^(a (u - 1) + b ln sin(pi u / 2)): one exp and one log instead of an exp
+// and a pow (which is an exp and a log inside), about a third less time per
+// moving part. The two agree to a few ulp of g (|g| <= 1.01), far below the
+// contract's 1e-6 degrees. At u = 0, ln 0 = -inf and e^-inf = 0 = g(0); at
+// u = 1, ln 1 = 0 and g = e^0 = 1 exactly. Shape() is the public spelling.
 inline double ShapeOf(double u, double a, double b) {
-  return std::exp(a * (u - 1.0)) * std::pow(std::sin(kHalfPi * u), b);
+  return std::exp(a * (u - 1.0) + b * std::log(std::sin(kHalfPi * u)));
 }
 
 // Where t lies relative to a part, and P(t; t0, d, a, b) of model-spec
