@@ -60,18 +60,17 @@ class ConsumersTest : public ::testing::TestWithParam<ExportCase> {
     for (const std::string& flag : GetParam().Flags()) argv.push_back(flag);
     argv.push_back("--format=" + format);
     argv.push_back("--out=" + path);
-    const CommandResult r = RunCommand(argv, scratch_.File("headeye"));
-    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    const SubprocessResult r = RunTool(argv);
+    EXPECT_TRUE(r.ok()) << r.Describe();
     return path;
   }
 
-  CommandResult Node(const std::string& script,
-                     const std::vector<std::string>& args) {
+  SubprocessResult Node(const std::string& script,
+                        const std::vector<std::string>& args) {
     std::vector<std::string> argv = {
-        "env", std::string("HEADEYE_TOOLS_DIR=") + kToolsDir, node_,
-        std::string(kExportTestDir) + "/js/" + script};
+        node_, std::string(kExportTestDir) + "/js/" + script};
     argv.insert(argv.end(), args.begin(), args.end());
-    return RunCommand(argv, scratch_.File("node"));
+    return RunTool(argv, {{"HEADEYE_TOOLS_DIR", kToolsDir}});
   }
 
   // Checks a three.js track: one key per frame, at the frame's time (BVH
@@ -100,8 +99,8 @@ class ConsumersTest : public ::testing::TestWithParam<ExportCase> {
 
   void ExpectThreeReadback(const std::string& file, double unit_per_metre,
                            bool times_from_first) {
-    const CommandResult r = Node("three_readback.mjs", {file});
-    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const SubprocessResult r = Node("three_readback.mjs", {file});
+    ASSERT_TRUE(r.ok()) << r.Describe();
     const json out = json::parse(r.stdout_text, nullptr, false);
     ASSERT_FALSE(out.is_discarded()) << r.stdout_text;
     const json& nodes = out["nodes"];
@@ -135,8 +134,8 @@ class ConsumersTest : public ::testing::TestWithParam<ExportCase> {
 TEST_P(ConsumersTest, KhronosValidatorReportsNoErrors) {
   const std::string gltf = Export("gltf");
   const std::string glb = Export("glb");
-  const CommandResult r = Node("validate_gltf.mjs", {gltf, glb});
-  EXPECT_EQ(r.exit_code, 0) << r.stdout_text << r.stderr_text;
+  const SubprocessResult r = Node("validate_gltf.mjs", {gltf, glb});
+  EXPECT_TRUE(r.ok()) << r.stdout_text << r.Describe();
   std::istringstream lines(r.stdout_text);
   std::string line;
   int reports = 0;
@@ -194,8 +193,8 @@ TEST(BlenderImportTest, ImportsEveryFormatWithTheFrames) {
       for (const std::string& flag : c.Flags()) argv.push_back(flag);
       argv.push_back(std::string("--format=") + format);
       argv.push_back("--out=" + file);
-      const CommandResult r = RunCommand(argv, scratch.File("headeye"));
-      ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+      const SubprocessResult r = RunTool(argv);
+      ASSERT_TRUE(r.ok()) << r.Describe();
       exported.push_back({&c, file, std::string(format) == "bvh"});
     }
   }
@@ -211,8 +210,8 @@ TEST(BlenderImportTest, ImportsEveryFormatWithTheFrames) {
       "--",
       report_path};
   for (const Exported& e : exported) argv.push_back(e.file);
-  const CommandResult r = RunCommand(argv, scratch.File("blender"));
-  ASSERT_EQ(r.exit_code, 0) << r.stdout_text << r.stderr_text;
+  const SubprocessResult r = RunTool(argv);
+  ASSERT_TRUE(r.ok()) << r.stdout_text << r.Describe();
   const json report = json::parse(ReadFile(report_path), nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << r.stdout_text;
   std::cout << "[ BLENDER  ] " << report["blender"].get<std::string>()
@@ -255,6 +254,51 @@ TEST(BlenderImportTest, ImportsEveryFormatWithTheFrames) {
       }
     }
     EXPECT_LT(f["max_off_axis"].get<double>(), 1e-5);
+  }
+}
+
+// The formats and the plot through the remote back end: a real
+// headeye-server on a free loopback port gives byte-for-byte the files and
+// images the in-process model gives.
+TEST(RemoteExportTest, FilesAndPlotsFromAServerEqualTheLocalOnes) {
+  ScratchDir scratch;
+  ASSERT_TRUE(scratch.ok());
+  TestServer server(scratch.File("port"));
+  ASSERT_FALSE(server.target().empty()) << server.Log();
+  struct Output {
+    std::string command;
+    std::string extension;
+    std::vector<std::string> extra;
+  };
+  const Output outputs[] = {
+      {"synth", "gltf", {"--format=gltf"}}, {"synth", "glb", {"--format=glb"}},
+      {"synth", "bvh", {"--format=bvh"}},   {"plot", "png", {}},
+      {"plot", "svg", {"--compare-modes"}},
+  };
+  for (const ExportCase& c : kCases) {
+    for (const Output& o : outputs) {
+      SCOPED_TRACE(std::string(c.name) + " " + o.command + " " + o.extension);
+      std::string files[2];
+      for (int remote = 0; remote < 2; ++remote) {
+        files[remote] =
+            scratch.File(std::string(c.name) +
+                         (remote ? ".remote." : ".local.") + o.extension);
+        std::vector<std::string> argv = {kHeadeyeBinary, o.command};
+        for (const std::string& flag : c.Flags()) {
+          argv.push_back(remote && flag == "--local"
+                             ? "--target=" + server.target()
+                             : flag);
+        }
+        argv.insert(argv.end(), o.extra.begin(), o.extra.end());
+        argv.push_back("--out=" + files[remote]);
+        const SubprocessResult r = RunTool(argv);
+        ASSERT_TRUE(r.ok()) << r.Describe() << server.Log();
+      }
+      const std::string local = ReadFile(files[0]);
+      EXPECT_FALSE(local.empty());
+      EXPECT_TRUE(local == ReadFile(files[1]))
+          << files[0] << " and " << files[1] << " differ";
+    }
   }
 }
 

@@ -1,33 +1,37 @@
 // Copyright 2026 The headeye Authors.
 //
 // Helpers of the export suites: a scratch directory per test, running the
-// real `headeye` binary and the consumer tools (node, blender) as child
-// processes, and the reference frames the files must reproduce.
+// real `headeye` binary, a headeye-server and the consumer tools (node,
+// blender) as child processes (tests/support/subprocess.h), and the
+// reference frames the files must reproduce.
 
 #ifndef HEADEYE_TESTS_EXPORT_EXPORT_TEST_UTIL_H_
 #define HEADEYE_TESTS_EXPORT_EXPORT_TEST_UTIL_H_
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gtest/gtest.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
+#include "tests/support/subprocess.h"
 
 namespace headeye::testing {
 
 // Paths fixed at configure time (tests/export/CMakeLists.txt).
 inline constexpr char kHeadeyeBinary[] = HEADEYE_BIN;
+inline constexpr char kServerBinary[] = HEADEYE_SERVER_BIN;
 inline constexpr char kToolsDir[] = HEADEYE_TOOLS_DIR;
 inline constexpr char kExportTestDir[] = HEADEYE_EXPORT_TEST_DIR;
 
@@ -53,51 +57,51 @@ class ScratchDir {
   std::string path_;
 };
 
-struct CommandResult {
-  int exit_code = -1;  // The child's exit status; -1 if it did not exit.
-  std::string stdout_text;
-  std::string stderr_text;
-};
-
-inline std::string ShellQuote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "'";
-}
-
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// Runs `argv` (no shell expansion of the arguments; stdin is /dev/null) and
-// collects its exit code, standard output and standard error.
-inline CommandResult RunCommand(const std::vector<std::string>& argv,
-                                const std::string& scratch_file_prefix) {
-  std::string command;
-  for (const std::string& arg : argv) command += ShellQuote(arg) + " ";
-  const std::string err_path = scratch_file_prefix + ".stderr";
-  command += "</dev/null 2>" + ShellQuote(err_path);
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[1 << 14];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) {
-    result.stdout_text.append(buffer, n);
-  }
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  result.stderr_text = ReadFile(err_path);
-  std::remove(err_path.c_str());
-  return result;
+// Runs `argv` to completion (no shell; stdin is /dev/null; at most 120 s)
+// with `env` added to the environment.
+inline SubprocessResult RunTool(
+    const std::vector<std::string>& argv,
+    const std::map<std::string, std::string>& env = {}) {
+  SubprocessOptions options;
+  options.env = env;
+  options.timeout = std::chrono::seconds(120);
+  return RunSubprocess(argv, options);
 }
+
+// A headeye-server on a free loopback port (--listen 127.0.0.1:0, the port
+// read from --port-file), stopped when the object goes out of scope.
+class TestServer {
+ public:
+  explicit TestServer(const std::string& port_file) {
+    if (!process_.Start({kServerBinary, "--listen=127.0.0.1:0",
+                         "--port-file=" + port_file, "--log-level=warn"})) {
+      return;
+    }
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline && process_.running()) {
+      const std::string port = ReadFile(port_file);
+      if (!port.empty() && port.back() == '\n') {
+        target_ = "127.0.0.1:" + port.substr(0, port.size() - 1);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  // "127.0.0.1:PORT" once serving; empty if the server did not come up.
+  const std::string& target() const { return target_; }
+  std::string Log() { return process_.StderrSoFar(); }
+
+ private:
+  Subprocess process_;
+  std::string target_;
+};
 
 // The first executable called `name` on PATH, or empty.
 inline std::string FindOnPath(const std::string& name) {

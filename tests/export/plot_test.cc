@@ -302,13 +302,13 @@ class PlotCliTest : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(dir_.ok()); }
 
-  CommandResult Plot(const ExportCase& c, const std::string& out,
-                     bool compare_modes = false) {
+  SubprocessResult Plot(const ExportCase& c, const std::string& out,
+                        bool compare_modes = false) {
     std::vector<std::string> argv = {kHeadeyeBinary, "plot"};
     for (const std::string& flag : c.Flags()) argv.push_back(flag);
     if (!out.empty()) argv.push_back("--out=" + out);
     if (compare_modes) argv.push_back("--compare-modes");
-    return RunCommand(argv, dir_.File("headeye"));
+    return RunTool(argv);
   }
 
   ScratchDir dir_;
@@ -316,7 +316,7 @@ class PlotCliTest : public ::testing::Test {
 
 TEST_F(PlotCliTest, PngOfThePaperCase) {
   const std::string path = dir_.File("paper.png");
-  const CommandResult r = Plot(kPaper55, path);
+  const SubprocessResult r = Plot(kPaper55, path);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_EQ(r.stdout_text, "");
   const auto image = Image::Load(path);
@@ -335,7 +335,7 @@ TEST_F(PlotCliTest, PngOfThePaperCase) {
 
 TEST_F(PlotCliTest, CompareModesDrawsBothSideBySide) {
   const std::string path = dir_.File("both.png");
-  const CommandResult r = Plot(kLocked55, path, /*compare_modes=*/true);
+  const SubprocessResult r = Plot(kLocked55, path, /*compare_modes=*/true);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto image = Image::Load(path);
   ASSERT_NE(image, nullptr);
@@ -358,7 +358,7 @@ TEST_F(PlotCliTest, CompareModesDrawsBothSideBySide) {
 
 TEST_F(PlotCliTest, SvgIsAnSvgDocument) {
   const std::string path = dir_.File("plot.svg");
-  const CommandResult r = Plot(kPaper55, path);
+  const SubprocessResult r = Plot(kPaper55, path);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string svg = ReadFile(path);
   EXPECT_THAT(svg, ::testing::StartsWith("<?xml"));
@@ -368,7 +368,7 @@ TEST_F(PlotCliTest, SvgIsAnSvgDocument) {
 }
 
 TEST_F(PlotCliTest, BadOutIsAUsageErrorAndLeavesNoFile) {
-  CommandResult r = Plot(kPaper55, "");
+  SubprocessResult r = Plot(kPaper55, "");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.stderr_text,
             "headeye: --out: required for plot (FILE.svg or FILE.png)\n");
