@@ -474,6 +474,11 @@ absl::Status RenderPlot(const std::vector<PlotCurves>& panels,
       s != CAIRO_STATUS_SUCCESS) {
     return CairoError("creating the surface", s);
   }
+  if (format == PlotImageFormat::kSvg) {
+    // The same size as the PNG: one drawing unit is one CSS pixel (cairo's
+    // default would be points, 4/3 larger in a browser).
+    cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_PX);
+  }
   {
     std::unique_ptr<cairo_t, ContextDeleter> cr(cairo_create(surface.get()));
     cairo_set_source_rgb(cr.get(), 1, 1, 1);

@@ -363,7 +363,7 @@ TEST_F(PlotCliTest, SvgIsAnSvgDocument) {
   const std::string svg = ReadFile(path);
   EXPECT_THAT(svg, ::testing::StartsWith("<?xml"));
   EXPECT_THAT(svg, HasSubstr("<svg"));
-  EXPECT_THAT(svg, HasSubstr("width=\"1009pt\""));
+  EXPECT_THAT(svg, HasSubstr("width=\"1009px\""));
   EXPECT_THAT(svg, HasSubstr("</svg>"));
 }
 
