@@ -1,0 +1,253 @@
+// Copyright 2026 The headeye Authors.
+//
+// headeye_model_bench: how fast the model evaluates frames, in both modes,
+// beside the floor, the same closed form written here as a bare loop (the
+// math inlined by hand, no plan structs, no calls into the library).
+//
+// Each benchmark evaluates whole clips (frames 0..N-1 of one request) and
+// reports items_per_second = frames per second on one core. Before timing,
+// the bare loop is checked against the library frame by frame (to 1e-12
+// degrees and equal phases), so the floor computes the same thing.
+//
+//   headeye_model_bench --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true --benchmark_min_time=0.5
+// (one command line; the exact one used is in docs/performance.md).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "benchmark/benchmark.h"
+#include "headeye/model/frame.h"
+#include "headeye/model/plan.h"
+#include "headeye/model/request.h"
+
+namespace headeye {
+namespace {
+
+struct BenchRequest {
+  const char* name;
+  double angle_deg, display_time_s, fps;
+};
+
+// The paper's figure 9 case at a game's 60 fps; a 10 s clip at 120 fps
+// (mostly the hold after the motion); the clamp-heavy 90 degree case.
+const BenchRequest kRequests[] = {
+    {"55deg_2s_60fps", 55.0, 2.0, 60.0},
+    {"m30deg_10s_120fps", -30.0, 10.0, 120.0},
+    {"90deg_0.75s_1000fps", 90.0, 0.75, 1000.0},
+};
+
+GazePlan PlanFor(const BenchRequest& r, SynthesisMode mode) {
+  GazeRequest request;
+  request.angle_deg = r.angle_deg;
+  request.display_time_s = r.display_time_s;
+  request.fps = r.fps;
+  request.mode = mode;
+  return *MakeGazePlan(request);
+}
+
+// What both loops fold every frame into, so that no frame's work can be
+// dropped by the optimiser; DoNotOptimize'd once per clip.
+struct Checksum {
+  double angles = 0.0;
+  uint32_t phases = 0;
+  void Add(double head, double eye, double gaze, int eye_phase,
+           int head_phase) {
+    angles += head + eye + gaze;
+    phases += static_cast<uint32_t>(eye_phase * 4 + head_phase);
+  }
+};
+
+// --- The library -------------------------------------------------------------
+
+void BM_Library(benchmark::State& state, const BenchRequest& r,
+                SynthesisMode mode) {
+  const GazePlan plan = PlanFor(r, mode);
+  const uint32_t n = plan.frame_count;
+  for (auto _ : state) {
+    Checksum sum;
+    for (uint32_t i = 0; i < n; ++i) {
+      const Frame f = EvaluateFrame(plan, i);
+      sum.Add(f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg,
+              static_cast<int>(f.eye_phase), static_cast<int>(f.head_phase));
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
+  state.counters["frames_per_clip"] = n;
+}
+
+// --- The floor: the same closed form as a bare loop --------------------------
+
+// The numbers of one request, as plain locals: part starts, durations,
+// amplitudes and shape constants (read from a plan once, outside the timed
+// loop; the loop itself touches no library code or struct).
+struct Constants {
+  double fps;
+  bool paper;
+  double omr;
+  double sac_start, sac_dur, sac_end, sac_amp, sac_a, sac_b;
+  double vor_start, vor_dur, vor_end, vor_amp, vor_a, vor_b;
+  double head_start, head_dur, head_end, head_amp, head_a, head_b;
+  uint32_t n;
+};
+
+Constants ConstantsOf(const GazePlan& p) {
+  return {p.request.fps,
+          p.request.mode == SynthesisMode::kPaper,
+          p.oculomotor_range_deg,
+          p.eye_saccade.start_s,
+          p.eye_saccade.duration_s,
+          p.eye_saccade.end_s,
+          p.eye_saccade.amplitude_deg,
+          p.eye_saccade.shape.a,
+          p.eye_saccade.shape.b,
+          p.eye_vor.start_s,
+          p.eye_vor.duration_s,
+          p.eye_vor.end_s,
+          p.eye_vor.amplitude_deg,
+          p.eye_vor.shape.a,
+          p.eye_vor.shape.b,
+          p.head_movement.start_s,
+          p.head_movement.duration_s,
+          p.head_movement.end_s,
+          p.head_movement.amplitude_deg,
+          p.head_movement.shape.a,
+          p.head_movement.shape.b,
+          p.frame_count};
+}
+
+constexpr double kHalfPi = 1.57079632679489661923;
+
+// Frame i of the clip, written out: P(t) = 0 before a part, g(u) inside,
+// 1 after, with g(u) = e^(a (u - 1)) sin(pi u / 2)^b (model-spec D4, D7);
+// PAPER: E = sac + vor; GAZE_LOCKED: E = clamp(G* - H, -OMR, OMR).
+// always_inline so the floor really is one loop body.
+__attribute__((always_inline)) inline void BareFrame(const Constants& c,
+                                                     uint32_t i, double* head,
+                                                     double* eye, double* gaze,
+                                                     int* eye_phase,
+                                                     int* head_phase) {
+  const double t = static_cast<double>(i) / c.fps;
+  double ph = 0.0;
+  if (t >= c.head_end) {
+    ph = 1.0;
+  } else if (t >= c.head_start) {
+    const double u = (t - c.head_start) / c.head_dur;
+    ph = std::exp(c.head_a * (u - 1.0) +
+                  c.head_b * std::log(std::sin(kHalfPi * u)));
+  }
+  double ps = 0.0;
+  if (t >= c.sac_end) {
+    ps = 1.0;
+  } else if (t >= c.sac_start) {
+    const double u = (t - c.sac_start) / c.sac_dur;
+    ps = std::exp(c.sac_a * (u - 1.0) +
+                  c.sac_b * std::log(std::sin(kHalfPi * u)));
+  }
+  const double h = c.head_amp * ph;
+  double e;
+  if (c.paper) {
+    double pv = 0.0;
+    if (t >= c.vor_end) {
+      pv = 1.0;
+    } else if (t >= c.vor_start) {
+      const double u = (t - c.vor_start) / c.vor_dur;
+      pv = std::exp(c.vor_a * (u - 1.0) +
+                    c.vor_b * std::log(std::sin(kHalfPi * u)));
+    }
+    e = c.sac_amp * ps + c.vor_amp * pv;
+  } else {
+    e = std::min(std::max(c.sac_amp * ps - h, -c.omr), c.omr);
+  }
+  *head = h;
+  *eye = e;
+  *gaze = h + e;
+  *eye_phase = t < c.sac_start ? 0 : t < c.sac_end ? 1 : t < c.vor_end ? 2 : 3;
+  *head_phase = t < c.head_start ? 0 : t < c.head_end ? 1 : 2;
+}
+
+// The floor must compute what the library does: checked once per run.
+bool BareLoopMatchesLibrary(const GazePlan& plan, std::string* why) {
+  const Constants c = ConstantsOf(plan);
+  for (uint32_t i = 0; i < c.n; ++i) {
+    double head, eye, gaze;
+    int eye_phase, head_phase;
+    BareFrame(c, i, &head, &eye, &gaze, &eye_phase, &head_phase);
+    const Frame f = EvaluateFrame(plan, i);
+    if (std::fabs(head - f.head_yaw_deg) > 1e-12 ||
+        std::fabs(eye - f.eye_yaw_deg) > 1e-12 ||
+        std::fabs(gaze - f.gaze_yaw_deg) > 1e-12 ||
+        eye_phase != static_cast<int>(f.eye_phase) ||
+        head_phase != static_cast<int>(f.head_phase)) {
+      *why = "bare loop differs from the library at frame " + std::to_string(i);
+      return false;
+    }
+  }
+  return true;
+}
+
+void BM_BareLoop(benchmark::State& state, const BenchRequest& r,
+                 SynthesisMode mode) {
+  const GazePlan plan = PlanFor(r, mode);
+  std::string why;
+  if (!BareLoopMatchesLibrary(plan, &why)) {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  const Constants c = ConstantsOf(plan);
+  for (auto _ : state) {
+    Checksum sum;
+    for (uint32_t i = 0; i < c.n; ++i) {
+      double head, eye, gaze;
+      int eye_phase, head_phase;
+      BareFrame(c, i, &head, &eye, &gaze, &eye_phase, &head_phase);
+      sum.Add(head, eye, gaze, eye_phase, head_phase);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * c.n);
+  state.counters["frames_per_clip"] = c.n;
+}
+
+// Planning, once per request (what a stream pays before its first frame).
+void BM_MakeGazePlan(benchmark::State& state, SynthesisMode mode) {
+  GazeRequest request;
+  request.angle_deg = 55.0;
+  request.display_time_s = 2.0;
+  request.fps = 60.0;
+  request.mode = mode;
+  for (auto _ : state) {
+    absl::StatusOr<GazePlan> plan = MakeGazePlan(request);
+    benchmark::DoNotOptimize(plan);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// Registered side by side: library then floor, per request and mode.
+const int kRegistered = [] {
+  for (SynthesisMode mode :
+       {SynthesisMode::kGazeLocked, SynthesisMode::kPaper}) {
+    const std::string m(SynthesisModeName(mode));
+    for (const BenchRequest& r : kRequests) {
+      benchmark::RegisterBenchmark(
+          ("Library/" + m + "/" + r.name).c_str(),
+          [r, mode](benchmark::State& s) { BM_Library(s, r, mode); });
+      benchmark::RegisterBenchmark(
+          ("BareLoop/" + m + "/" + r.name).c_str(),
+          [r, mode](benchmark::State& s) { BM_BareLoop(s, r, mode); });
+    }
+    benchmark::RegisterBenchmark(
+        ("MakeGazePlan/" + m).c_str(),
+        [mode](benchmark::State& s) { BM_MakeGazePlan(s, mode); });
+  }
+  return 0;
+}();
+
+}  // namespace
+}  // namespace headeye
+
+BENCHMARK_MAIN();
