@@ -74,7 +74,8 @@ struct GazePlan {
   double oculomotor_range_deg = 0.0;
 
   // Model-spec D6: t_end = max(T_requested, t_E4, t_H3), seconds, and the
-  // frame count N = ceil(t_end * fps - 1e-9) + 1 (>= 2).
+  // frame count N = ceil(t_end * fps - 1e-9) + 1: >= 2 for any fps above
+  // 1e-9 / t_end, and 1 (frame 0 only) below that (e.g. fps = 1e-12).
   double end_time_s = 0.0;
   uint32_t frame_count = 0;
 };
