@@ -25,5 +25,5 @@ target_link_libraries(headeye_remote PUBLIC headeye_cli headeye::wire gRPC::grpc
   absl::strings absl::time)
 
 add_executable(headeye main.cc)
-target_link_libraries(headeye PRIVATE headeye_cli headeye_remote absl::flags absl::flags_parse absl::flags_usage)
+target_link_libraries(headeye PRIVATE headeye_cli headeye_remote absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection)
 install(TARGETS headeye RUNTIME DESTINATION bin)

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/frame_writer.h"
@@ -17,19 +18,6 @@
 
 namespace headeye::client {
 namespace {
-
-// One error line: "headeye: CODE: message", or for bad input the flag at
-// fault leads ("headeye: --angle: ...") and the code is left out.
-int ReportError(const absl::Status& status, std::ostream& err) {
-  err << "headeye: ";
-  if (status.code() != absl::StatusCode::kInvalidArgument ||
-      status.message().substr(0, 2) != "--") {
-    err << absl::StatusCodeToString(status.code()) << ": ";
-  }
-  err << status.message() << "\n";
-  return status.code() == absl::StatusCode::kInvalidArgument ? kExitUsage
-                                                              : kExitFailure;
-}
 
 // A validation error from the model or the server, re-worded to lead with
 // the CLI flag for its field.
@@ -189,6 +177,53 @@ int Health(const CliOptions& options, const HealthChecker& check_health,
 }
 
 }  // namespace
+
+int ReportError(const absl::Status& status, std::ostream& err) {
+  // "headeye: CODE: message"; for bad input the flag at fault leads
+  // ("headeye: --angle: ...") and the code is left out.
+  err << "headeye: ";
+  if (status.code() != absl::StatusCode::kInvalidArgument ||
+      status.message().substr(0, 2) != "--") {
+    err << absl::StatusCodeToString(status.code()) << ": ";
+  }
+  err << status.message() << "\n";
+  const bool bad_input = status.code() == absl::StatusCode::kInvalidArgument ||
+                         status.code() == absl::StatusCode::kOutOfRange;
+  return bad_input ? kExitUsage : kExitFailure;
+}
+
+absl::StatusOr<RequestFlags> ParseRequestFlags(const RequestFlagText& text) {
+  RequestFlags flags;
+  flags.mode = text.mode;
+  struct Number {
+    const std::optional<std::string>& text;
+    std::optional<double>* value;
+    const char* flag;
+    const char* range;
+  };
+  for (const Number& n :
+       {Number{text.angle, &flags.angle_deg, "--angle", "degrees, [-90, 90]"},
+        Number{text.display_time, &flags.display_time_s, "--display-time",
+               "seconds, (0, 60]"},
+        Number{text.fps, &flags.fps, "--fps", "Hz, (0, 1000]"}}) {
+    if (!n.text.has_value()) continue;
+    double value = 0;
+    if (!absl::SimpleAtod(*n.text, &value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(n.flag, ": must be a number (", n.range, "); got '",
+                       *n.text, "'"));
+    }
+    *n.value = value;
+  }
+  if (text.start_frame.has_value() &&
+      !absl::SimpleAtoi(*text.start_frame, &flags.start_frame)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--start-frame: must be a whole number in [0, N) (N = the clip's "
+        "frame count); got '",
+        *text.start_frame, "'"));
+  }
+  return flags;
+}
 
 std::string FlagForField(const std::string& field) {
   static const auto* const kFlags = new std::map<std::string, std::string>{

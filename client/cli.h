@@ -34,6 +34,27 @@ struct RequestFlags {
   uint32_t start_frame = 0;              // --start-frame, < N.
 };
 
+// The request flags as typed. The CLI parses the numbers itself, so that a
+// typo ("--angle=abc") gets the same one-line error, naming the flag and its
+// range, with exit code kExitUsage, as an out-of-range value.
+struct RequestFlagText {
+  std::optional<std::string> angle;         // --angle
+  std::optional<std::string> display_time;  // --display-time
+  std::optional<std::string> fps;           // --fps
+  std::optional<std::string> start_frame;   // --start-frame
+  std::string mode = "gaze_locked";         // --mode
+};
+
+// Parses `text` into RequestFlags (ranges are checked by BuildRequest).
+// INVALID_ARGUMENT "--angle: must be a number ... (degrees, [-90, 90]);
+// got 'abc'" for text that is not a number (or, for --start-frame, not a
+// whole number in [0, 4294967295]).
+absl::StatusOr<RequestFlags> ParseRequestFlags(const RequestFlagText& text);
+
+// Writes `status` as one stderr line the way RunCli does and returns its
+// exit code (kExitUsage for bad input, kExitFailure otherwise).
+int ReportError(const absl::Status& status, std::ostream& err);
+
 struct CliOptions {
   std::string command;  // "synth", "plan", "plot" or "health".
   RequestFlags request;

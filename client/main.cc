@@ -17,23 +17,25 @@
 #include "client/cli.h"
 #include "client/health.h"
 #include "client/remote_backend.h"
+#include "common/flag_help.h"
 #include "common/flag_names.h"
 
-ABSL_FLAG(std::optional<double>, angle, std::nullopt,
+ABSL_FLAG(std::optional<std::string>, angle, std::nullopt,
           "Target yaw in degrees, [-90, 90]; positive and negative are "
           "mirror images. Required.");
-ABSL_FLAG(std::optional<double>, display_time, std::nullopt,
+ABSL_FLAG(std::optional<std::string>, display_time, std::nullopt,
           "How long the target is shown, in seconds, (0, 60]. The model uses "
           "its rows [0.5, 2.0] (clamped); the clip lasts at least this long. "
           "Required.");
-ABSL_FLAG(std::optional<double>, fps, std::nullopt,
+ABSL_FLAG(std::optional<std::string>, fps, std::nullopt,
           "Output frame rate in Hz, (0, 1000]; e.g. 24, 29.97, 30, 60, 120. "
           "Required.");
 ABSL_FLAG(std::string, mode, "gaze_locked",
           "gaze_locked (default: the gaze holds the target after the "
           "saccade) or paper (the paper's equations literally).");
-ABSL_FLAG(uint32_t, start_frame, 0,
-          "First frame to output, 0-based, < the clip's frame count N.");
+ABSL_FLAG(std::optional<std::string>, start_frame, std::nullopt,
+          "First frame to output, 0-based, in [0, N) where N is the clip's "
+          "frame count (headeye plan prints it); default 0.");
 ABSL_FLAG(std::string, format, "csv",
           "Output format: csv (header index,time_s,head_yaw_deg,eye_yaw_deg,"
           "gaze_yaw_deg,eye_phase,head_phase), jsonl (one JSON object per "
@@ -90,6 +92,10 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
   // The CLI documents its flags with dashes (--display-time); absl spells
   // them with underscores.
+  if (headeye::WantsHelp(argc, argv)) {
+    headeye::PrintHelp(kUsage, "client/main.cc", std::cout);
+    return headeye::client::kExitOk;
+  }
   std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
   std::vector<char*> arg_pointers;
   for (std::string& arg : args) arg_pointers.push_back(arg.data());
@@ -102,12 +108,18 @@ int main(int argc, char** argv) {
   }
   headeye::client::CliOptions options;
   options.command = positional[1];
-  options.request.angle_deg = absl::GetFlag(FLAGS_angle);
-  options.request.display_time_s =
-      absl::GetFlag(FLAGS_display_time);
-  options.request.fps = absl::GetFlag(FLAGS_fps);
-  options.request.mode = absl::GetFlag(FLAGS_mode);
-  options.request.start_frame = absl::GetFlag(FLAGS_start_frame);
+  headeye::client::RequestFlagText request_text;
+  request_text.angle = absl::GetFlag(FLAGS_angle);
+  request_text.display_time = absl::GetFlag(FLAGS_display_time);
+  request_text.fps = absl::GetFlag(FLAGS_fps);
+  request_text.start_frame = absl::GetFlag(FLAGS_start_frame);
+  request_text.mode = absl::GetFlag(FLAGS_mode);
+  absl::StatusOr<headeye::client::RequestFlags> request =
+      headeye::client::ParseRequestFlags(request_text);
+  if (!request.ok()) {
+    return headeye::client::ReportError(request.status(), std::cerr);
+  }
+  options.request = *std::move(request);
   options.local = absl::GetFlag(FLAGS_local);
   options.remote.target = absl::GetFlag(FLAGS_target);
   options.remote.deadline = absl::GetFlag(FLAGS_deadline);

@@ -239,7 +239,7 @@ TEST(CliSynthTest, StartFrameGivesTheSuffix) {
   std::vector<std::string> args = SynthArgs(r);
   args.push_back("--start-frame=61");
   const SubprocessResult run = RunHeadeye(args);
-  EXPECT_NE(run.exit_code, 0) << run.Describe();
+  EXPECT_EQ(run.exit_code, 2) << run.Describe();
   EXPECT_EQ(run.term_signal, 0);
   const std::vector<std::string> lines = SplitLines(run.stderr_text);
   ASSERT_EQ(lines.size(), 1u) << run.stderr_text;
@@ -465,16 +465,58 @@ TEST(CliHelpTest, ExitsWithoutRunningAndMentionsEachFlag) {
   ASSERT_TRUE(run.started()) << run.Describe();
   EXPECT_FALSE(run.timed_out);
   EXPECT_EQ(run.term_signal, 0);
-  // absl's --help exits by itself (status 1 in Debian 12's abseil), never as
-  // a usage error, and runs no command.
-  EXPECT_NE(run.exit_code, 2) << run.Describe();
+  // Asking for help is not an error, and runs no command.
+  EXPECT_EQ(run.exit_code, 0) << run.Describe();
   const std::string text = run.stdout_text + run.stderr_text;
   EXPECT_EQ(text.find("LATENCY,"), std::string::npos);  // No CSV rows.
-  for (const char* flag : {"--angle", "--display-time", "--fps", "--mode",
-                           "--format", "--out", "--local"}) {
+  for (const char* flag :
+       {"--angle", "--display-time", "--fps", "--mode", "--format", "--out",
+        "--local", "--start-frame", "--target", "--deadline", "--max-retries",
+        "--compare-modes"}) {
     EXPECT_THAT(text, HasSubstr(flag));
   }
   EXPECT_THAT(text, HasSubstr("synth"));
+}
+
+// "--help documents every flag with its unit and range".
+TEST(CliHelpTest, DocumentsUnitsAndRanges) {
+  const SubprocessResult run = RunHeadeye({"--help"});
+  const std::string text = run.stdout_text;
+  EXPECT_THAT(text, HasSubstr("[-90, 90]"));
+  EXPECT_THAT(text, HasSubstr("(0, 60]"));
+  EXPECT_THAT(text, HasSubstr("(0, 1000]"));
+  EXPECT_THAT(text, HasSubstr("degrees"));
+  EXPECT_THAT(text, HasSubstr("seconds"));
+  EXPECT_THAT(text, HasSubstr("Hz"));
+}
+
+// Text that is not a number gets the same one-line error, naming the flag
+// and its range, as a number out of range: the CLI parses numbers itself.
+TEST(CliBadInputTest, NonNumericValueNamesFlagAndRange) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* flag;
+    const char* range;
+  };
+  for (const Case& c :
+       {Case{{"--angle=abc", "--display-time=2", "--fps=30"}, "--angle",
+             "[-90, 90]"},
+        Case{{"--angle=10", "--display-time=2s", "--fps=30"}, "--display-time",
+             "(0, 60]"},
+        Case{{"--angle=10", "--display-time=2", "--fps="}, "--fps",
+             "(0, 1000]"},
+        Case{{"--angle=10", "--display-time=2", "--fps=30", "--start-frame=-1"},
+             "--start-frame", "[0, N)"}}) {
+    std::vector<std::string> args = {"synth", "--local"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const SubprocessResult run = RunHeadeye(args);
+    EXPECT_EQ(run.exit_code, 2) << run.Describe();
+    const std::vector<std::string> lines = SplitLines(run.stderr_text);
+    ASSERT_EQ(lines.size(), 1u) << run.stderr_text;
+    EXPECT_THAT(lines[0], HasSubstr(c.flag));
+    EXPECT_THAT(lines[0], HasSubstr(c.range));
+    EXPECT_EQ(run.stdout_text, "");
+  }
 }
 
 }  // namespace
