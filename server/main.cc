@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/time/time.h"
+#include "common/flag_help.h"
 #include "common/flag_names.h"
 #include "server/server.h"
 #include "server/server_options.h"
@@ -86,6 +88,10 @@ void WaitForStopSignal() {
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
+  if (headeye::WantsHelp(argc, argv)) {
+    headeye::PrintHelp(kUsage, "server/main.cc", std::cout);
+    return 0;
+  }
   std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
   std::vector<char*> arg_pointers;
   for (std::string& arg : args) arg_pointers.push_back(arg.data());

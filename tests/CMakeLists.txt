@@ -5,5 +5,6 @@ target_link_libraries(headeye_test_support INTERFACE headeye::model GTest::gtest
 
 include(GoogleTest)
 add_subdirectory(model)
+add_subdirectory(service)
 add_subdirectory(cli)
 add_subdirectory(export)

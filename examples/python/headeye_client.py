@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+# Copyright 2026 The headeye Authors.
+"""An independent headeye.v1 client: streams one clip from a headeye-server
+and prints it as CSV (or prints the plan).
+
+Uses Debian's python3-grpcio and python3-protobuf (run it with
+/usr/bin/python3) and stubs generated from proto/headeye/v1/headeye.proto by
+protoc and grpc_python_plugin: either by the CMake build (into
+BUILD/proto/python; point HEADEYE_PYTHON_STUBS there) or by
+generate_stubs.sh (into this directory). Stubs are never committed.
+
+    HEADEYE_PYTHON_STUBS=build/proto/python /usr/bin/python3 \
+        examples/python/headeye_client.py --target 127.0.0.1:50051 \
+        --angle 55 --display-time 2.0 --fps 60 --mode paper
+
+Output: a header, then one line per frame:
+index,time_s,head_yaw_deg,eye_yaw_deg,gaze_yaw_deg,eye_phase,head_phase
+with numbers in Python's shortest round-trip form (repr), which reads back
+to the exact doubles the server sent. Errors: one line on stderr with the
+gRPC code and message, exit status 1 (2 for bad arguments).
+"""
+
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.environ.get("HEADEYE_PYTHON_STUBS",
+                                  os.path.dirname(os.path.abspath(__file__))))
+
+import grpc  # noqa: E402
+from headeye.v1 import headeye_pb2  # noqa: E402
+from headeye.v1 import headeye_pb2_grpc  # noqa: E402
+
+MODES = {
+    "gaze_locked": headeye_pb2.SYNTHESIS_MODE_GAZE_LOCKED,
+    "paper": headeye_pb2.SYNTHESIS_MODE_PAPER,
+    "unspecified": headeye_pb2.SYNTHESIS_MODE_UNSPECIFIED,
+}
+HEADER = ("index,time_s,head_yaw_deg,eye_yaw_deg,gaze_yaw_deg,"
+          "eye_phase,head_phase")
+
+
+def phase_name(enum, value, prefix):
+    """EYE_PHASE_SACCADE -> SACCADE, as the headeye CLI prints phases."""
+    return enum.Name(value)[len(prefix):]
+
+
+def frame_row(frame):
+    return ",".join([
+        str(frame.index),
+        repr(frame.time_s),
+        repr(frame.head_yaw_deg),
+        repr(frame.eye_yaw_deg),
+        repr(frame.gaze_yaw_deg),
+        phase_name(headeye_pb2.EyePhase, frame.eye_phase, "EYE_PHASE_"),
+        phase_name(headeye_pb2.HeadPhase, frame.head_phase, "HEAD_PHASE_"),
+    ])
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--target", default="127.0.0.1:50051",
+                        help="headeye-server host:port")
+    parser.add_argument("--angle", type=float, required=True,
+                        help="target yaw, degrees, [-90, 90]")
+    parser.add_argument("--display-time", type=float, required=True,
+                        help="how long the target is shown, seconds, (0, 60]")
+    parser.add_argument("--fps", type=float, required=True,
+                        help="output frame rate, Hz, (0, 1000]")
+    parser.add_argument("--mode", choices=sorted(MODES), default="gaze_locked")
+    parser.add_argument("--start-frame", type=int, default=0,
+                        help="first frame, 0-based, < N")
+    parser.add_argument("--deadline", type=float, default=30.0,
+                        help="deadline of the call, seconds, > 0")
+    parser.add_argument("--plan", action="store_true",
+                        help="print the plan (text format) instead of frames")
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    if args.deadline <= 0:
+        print("headeye_client: --deadline: must be > 0", file=sys.stderr)
+        return 2
+    request = headeye_pb2.GazeRequest(
+        angle_deg=args.angle, display_time_s=args.display_time, fps=args.fps,
+        mode=MODES[args.mode], start_frame=args.start_frame)
+    with grpc.insecure_channel(args.target) as channel:
+        stub = headeye_pb2_grpc.HeadEyeServiceStub(channel)
+        try:
+            if args.plan:
+                print(stub.Plan(request, timeout=args.deadline), end="")
+                return 0
+            out = sys.stdout
+            # The header goes with the first frame, so a call rejected up
+            # front prints nothing but its error.
+            header_written = False
+            for frame in stub.Synthesize(request, timeout=args.deadline):
+                if not header_written:
+                    out.write(HEADER + "\n")
+                    header_written = True
+                out.write(frame_row(frame) + "\n")
+        except BrokenPipeError:
+            return 1  # The reader went away (e.g. `| head`).
+        except grpc.RpcError as error:
+            sys.stdout.flush()
+            print("headeye_client: %s: %s" % (error.code().name,
+                                              error.details()),
+                  file=sys.stderr)
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
