@@ -11,19 +11,22 @@
 # docs/deploy.md.
 
 FROM debian:bookworm AS build
+# Marks every layer of this file's builds, so that deploy/test-image.sh can
+# prune its own stale build cache and nothing else.
+LABEL io.headeye.stage="build"
 
 # The packages the server and the CLI build with (scripts/setup.sh installs
 # these and the test tools for a developer's machine): compiler and CMake,
 # abseil, gRPC with its protoc plugin and protobuf (Debian's libgrpc++-dev
-# pulls in neither), spdlog and fmt, and the CLI's exporters: tinygltf with
-# nlohmann json, PLplot with cairo.
+# pulls in neither), spdlog and fmt, and the CLI's exporters and plot:
+# tinygltf (compiled header-only) with nlohmann json, cairo.
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       g++ cmake ninja-build pkg-config \
       libabsl-dev libgrpc++-dev libgrpc-dev libprotobuf-dev \
       protobuf-compiler protobuf-compiler-grpc \
       libspdlog-dev libfmt-dev \
-      libtinygltf-dev nlohmann-json3-dev libplplot-dev libcairo2-dev \
+      libtinygltf-dev nlohmann-json3-dev libcairo2-dev \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin
 
 WORKDIR /src
@@ -44,6 +47,9 @@ RUN cmake -S . -B /tmp/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && rm -rf /tmp/build
 
 FROM debian:bookworm-slim
+LABEL io.headeye.stage="runtime" \
+      org.opencontainers.image.title="headeye" \
+      org.opencontainers.image.description="headeye-server (gRPC head and eye gaze-shift animation) and the headeye CLI"
 
 COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update -qq \

@@ -53,12 +53,11 @@ for binary in "$@"; do
   done < <(awk '$2 == "=>" && $3 ~ /^\// { print $3 }' <<<"$out")
 done
 
-# Loaded with dlopen, so ldd cannot see them: PLplot opens its output drivers
-# at run time (the CLI's plot command uses the cairo one for SVG and PNG).
-for package in "${!packages[@]}"; do
-  if [[ $package =~ ^libplplot[0-9]+$ ]]; then
-    packages[plplot-driver-cairo]=1
-  fi
-done
+# Read at run time, so ldd cannot see them: cairo finds the CLI's plot font
+# ("DejaVu Sans", client/plot.cc) through fontconfig; without a font file
+# the plot's text would silently be missing.
+if [[ -n ${packages[libcairo2]:-} ]]; then
+  packages[fonts-dejavu-core]=1
+fi
 
 printf '%s\n' "${!packages[@]}" | sort
