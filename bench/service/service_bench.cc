@@ -1,0 +1,577 @@
+// Copyright 2026 The headeye Authors.
+//
+// headeye_service_bench: drives N concurrent Synthesize streams over
+// loopback for a fixed time against
+//   service       the real headeye-server binary (child process),
+//   floor         a bare gRPC server in this tool (child process) that
+//                 streams pre-built frames of the same request, so the same
+//                 bytes, with the same write strategy (initial metadata
+//                 first, buffer_hint on all but the last frame, the last
+//                 with the status), and nothing else: no model, no
+//                 conversion, no validation, no health or reflection,
+//   floor_nohint  the same floor writing each frame on its own (no
+//                 buffer_hint): what the write strategy is worth,
+// one after another, with the same client. Reports frames/s, streams/s,
+// time to first and to last frame (p50/p90/p99), and the server's CPU time
+// (from /proc), hence streams and frames per server-CPU-second: the
+// "per core" figures. With --pin the server runs on CPU 1 and this client
+// on CPU 0.
+//
+// The servers run as children so their CPU time is theirs alone; the floor
+// child is this binary started with --serve_floor.
+
+#include <fcntl.h>
+#include <sched.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "common/flag_names.h"
+#include "grpcpp/grpcpp.h"
+#include "headeye/model/frame.h"
+#include "headeye/model/plan.h"
+#include "headeye/v1/headeye.grpc.pb.h"
+#include "proto/wire.h"
+
+ABSL_FLAG(int, streams, 16, "Concurrent streams (each back to back), >= 1.");
+ABSL_FLAG(int, channels, 4,
+          "Client connections the streams are spread over, >= 1.");
+ABSL_FLAG(absl::Duration, duration, absl::Seconds(5),
+          "Measured time per target, > 0 (after --warmup).");
+ABSL_FLAG(absl::Duration, warmup, absl::Seconds(1),
+          "Load before measuring, per target, >= 0.");
+ABSL_FLAG(double, angle, 55, "Request: target yaw, degrees, [-90, 90].");
+ABSL_FLAG(double, display_time, 2.0, "Request: display time, s, (0, 60].");
+ABSL_FLAG(double, fps, 60, "Request: frame rate, Hz, (0, 1000].");
+ABSL_FLAG(std::string, mode, "paper", "Request: gaze_locked or paper.");
+ABSL_FLAG(std::string, targets, "service,floor,floor_nohint",
+          "Comma-separated: service, floor, floor_nohint.");
+ABSL_FLAG(std::string, server_binary, HEADEYE_SERVER_PATH,
+          "The headeye-server binary for the service target.");
+ABSL_FLAG(bool, pin, true,
+          "Pin the server to CPU 1 and the client to CPU 0 (needs 2 CPUs).");
+// Internal: run the floor server in this process.
+ABSL_FLAG(std::string, serve_floor, "",
+          "Internal: serve the floor, writing the bound port to this file.");
+ABSL_FLAG(bool, floor_buffer_hint, true,
+          "Internal: the floor coalesces writes with buffer_hint.");
+
+namespace headeye::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+absl::StatusOr<v1::GazeRequest> BenchRequest() {
+  v1::GazeRequest request;
+  request.set_angle_deg(absl::GetFlag(FLAGS_angle));
+  request.set_display_time_s(absl::GetFlag(FLAGS_display_time));
+  request.set_fps(absl::GetFlag(FLAGS_fps));
+  const std::string mode = absl::GetFlag(FLAGS_mode);
+  if (mode != "paper" && mode != "gaze_locked") {
+    return absl::InvalidArgumentError("--mode: gaze_locked or paper");
+  }
+  request.set_mode(mode == "paper" ? v1::SYNTHESIS_MODE_PAPER
+                                   : v1::SYNTHESIS_MODE_GAZE_LOCKED);
+  absl::StatusOr<GazeRequest> model_request = wire::RequestFromProto(request);
+  if (!model_request.ok()) return model_request.status();
+  return request;
+}
+
+// ---- The floor: pre-built frames, the service's write strategy. ----
+
+class FloorService final : public v1::HeadEyeService::CallbackService {
+ public:
+  FloorService(std::vector<v1::HeadEyeFrame> frames, bool buffer_hint)
+      : frames_(std::move(frames)), buffer_hint_(buffer_hint) {}
+
+  grpc::ServerWriteReactor<v1::HeadEyeFrame>* Synthesize(
+      grpc::CallbackServerContext* /*context*/,
+      const v1::GazeRequest* request) override {
+    return new Writer(
+        this, std::min<size_t>(request->start_frame(), frames_.size() - 1));
+  }
+
+ private:
+  class Writer final : public grpc::ServerWriteReactor<v1::HeadEyeFrame> {
+   public:
+    Writer(FloorService* service, size_t first)
+        : service_(service), next_(first) {
+      StartSendInitialMetadata();
+    }
+    void OnSendInitialMetadataDone(bool ok) override {
+      ok ? WriteNext() : Finish(grpc::Status::CANCELLED);
+    }
+    void OnWriteDone(bool ok) override {
+      ok ? WriteNext() : Finish(grpc::Status::CANCELLED);
+    }
+    void OnDone() override { delete this; }
+
+   private:
+    void WriteNext() {
+      const std::vector<v1::HeadEyeFrame>& frames = service_->frames_;
+      const v1::HeadEyeFrame* frame = &frames[next_++];
+      if (next_ == frames.size()) {
+        StartWriteAndFinish(frame, grpc::WriteOptions(), grpc::Status::OK);
+      } else if (service_->buffer_hint_) {
+        StartWrite(frame, grpc::WriteOptions().set_buffer_hint());
+      } else {
+        StartWrite(frame);
+      }
+    }
+    FloorService* const service_;
+    size_t next_;
+  };
+
+  const std::vector<v1::HeadEyeFrame> frames_;
+  const bool buffer_hint_;
+};
+
+int ServeFloor(const std::string& port_file) {
+  absl::StatusOr<v1::GazeRequest> request = BenchRequest();
+  if (!request.ok()) {
+    std::cerr << request.status().message() << "\n";
+    return 2;
+  }
+  absl::StatusOr<GazePlan> plan =
+      MakeGazePlan(*wire::RequestFromProto(*request));
+  std::vector<v1::HeadEyeFrame> frames(plan->frame_count);
+  for (uint32_t i = 0; i < plan->frame_count; ++i) {
+    wire::FrameToProto(EvaluateFrame(*plan, i), &frames[i]);
+  }
+  FloorService service(std::move(frames),
+                       absl::GetFlag(FLAGS_floor_buffer_hint));
+  int port = 0;
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(),
+                           &port);
+  builder.RegisterService(&service);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, 1000);
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || port == 0) return 1;
+  {
+    std::ofstream out(port_file + ".tmp");
+    out << port << "\n";
+  }
+  std::rename((port_file + ".tmp").c_str(), port_file.c_str());
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  int signal = 0;
+  sigwait(&stop, &signal);
+  server->Shutdown(std::chrono::system_clock::now());
+  return 0;
+}
+
+// ---- The driver. ----
+
+bool PinTo(pid_t pid, int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return sched_setaffinity(pid, sizeof set, &set) == 0;
+}
+
+// A server child process and the port it bound.
+class ServerChild {
+ public:
+  ~ServerChild() { Stop(); }
+
+  bool Start(std::vector<std::string> argv, const std::string& port_file) {
+    std::remove(port_file.c_str());
+    std::vector<char*> args;
+    for (std::string& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) !=
+        0) {
+      return false;
+    }
+    for (int i = 0; i < 2000; ++i) {
+      std::ifstream in(port_file);
+      if (in >> port_) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  pid_t pid() const { return pid_; }
+  int port() const { return port_; }
+
+  // User + system CPU time so far, seconds (/proc/PID/stat fields 14, 15).
+  double CpuSeconds() const {
+    std::ifstream in(absl::StrCat("/proc/", pid_, "/stat"));
+    std::string text((std::istreambuf_iterator<char>(in)),
+                     std::istreambuf_iterator<char>());
+    const size_t close = text.rfind(')');
+    if (close == std::string::npos) return 0;
+    std::vector<std::string> fields =
+        absl::StrSplit(text.substr(close + 2), ' ');
+    // fields[0] is field 3 (state): utime is field 14, stime field 15.
+    const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
+    return (std::stod(fields[11]) + std::stod(fields[12])) / ticks;
+  }
+
+  void Stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+};
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t k = std::min(values.size() - 1,
+                            static_cast<size_t>(p * (values.size() - 1) + 0.5));
+  return values[k];
+}
+
+struct StreamStats {
+  double first_us;  // Call start to the first frame.
+  double last_us;   // Call start to the last frame.
+};
+
+class Driver;
+
+// One stream: reads every frame, checks the indices, reports on OnDone.
+class StreamCall final : public grpc::ClientReadReactor<v1::HeadEyeFrame> {
+ public:
+  StreamCall(Driver* driver, int slot, v1::HeadEyeService::Stub* stub,
+             const v1::GazeRequest& request);
+  void OnReadDone(bool ok) override;
+  void OnDone(const grpc::Status& status) override;
+
+ private:
+  Driver* const driver_;
+  const int slot_;
+  grpc::ClientContext context_;
+  const v1::GazeRequest request_;
+  v1::HeadEyeFrame frame_;
+  uint32_t frames_ = 0;
+  bool in_order_ = true;
+  Clock::time_point start_, first_, last_;
+};
+
+class Driver {
+ public:
+  // `stubs` must outlive the driver.
+  Driver(const std::vector<std::unique_ptr<v1::HeadEyeService::Stub>>& stubs,
+         v1::GazeRequest request, uint32_t frame_count)
+      : stubs_(stubs),
+        request_(std::move(request)),
+        frame_count_(frame_count) {}
+
+  // Runs `streams` slots back to back until `until`; blocks until all are
+  // done.
+  void Run(int streams, Clock::time_point until) {
+    until_ = until;
+    active_ = streams;
+    for (int s = 0; s < streams; ++s) StartOne(s);
+    std::unique_lock<std::mutex> lock(mu_);
+    done_.wait(lock, [this] { return active_ == 0; });
+  }
+
+  void Finished(int slot, const grpc::Status& status, uint32_t frames,
+                bool in_order, const StreamStats& stats) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (status.ok() && frames == frame_count_ && in_order) {
+        stats_.push_back(stats);
+        frames_ += frames;
+      } else {
+        ++errors_;
+        if (errors_ <= 3) {
+          std::cerr << "stream error: " << status.error_code() << " "
+                    << status.error_message() << " frames " << frames << "\n";
+        }
+      }
+    }
+    if (Clock::now() < until_) {
+      StartOne(slot);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    if (--active_ == 0) done_.notify_all();
+  }
+
+  std::vector<StreamStats> TakeStats() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return std::move(stats_);
+  }
+  uint64_t frames() const { return frames_; }
+  uint64_t errors() const { return errors_; }
+
+ private:
+  void StartOne(int slot) {
+    new StreamCall(this, slot, stubs_[slot % stubs_.size()].get(), request_);
+  }
+
+  const std::vector<std::unique_ptr<v1::HeadEyeService::Stub>>& stubs_;
+  const v1::GazeRequest request_;
+  const uint32_t frame_count_;
+  Clock::time_point until_;
+  std::mutex mu_;
+  std::condition_variable done_;
+  int active_ = 0;
+  std::vector<StreamStats> stats_;
+  uint64_t frames_ = 0;
+  uint64_t errors_ = 0;
+};
+
+StreamCall::StreamCall(Driver* driver, int slot, v1::HeadEyeService::Stub* stub,
+                       const v1::GazeRequest& request)
+    : driver_(driver), slot_(slot), request_(request), start_(Clock::now()) {
+  context_.set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::seconds(60));
+  stub->async()->Synthesize(&context_, &request_, this);
+  StartRead(&frame_);
+  StartCall();
+}
+
+void StreamCall::OnReadDone(bool ok) {
+  if (!ok) return;  // OnDone follows with the status.
+  const Clock::time_point now = Clock::now();
+  if (frames_ == 0) first_ = now;
+  last_ = now;
+  in_order_ = in_order_ && frame_.index() == request_.start_frame() + frames_;
+  ++frames_;
+  StartRead(&frame_);
+}
+
+void StreamCall::OnDone(const grpc::Status& status) {
+  const StreamStats stats{
+      std::chrono::duration<double, std::micro>(first_ - start_).count(),
+      std::chrono::duration<double, std::micro>(last_ - start_).count()};
+  driver_->Finished(slot_, status, frames_, in_order_, stats);
+  delete this;
+}
+
+struct TargetResult {
+  std::string name;
+  double seconds = 0;
+  uint64_t streams = 0;
+  uint64_t frames = 0;
+  uint64_t errors = 0;
+  double server_cpu_s = 0;
+  double client_cpu_s = 0;
+  std::vector<double> first_us, last_us;
+};
+
+double ProcessCpuSeconds() {
+  rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+absl::StatusOr<TargetResult> RunTarget(const std::string& name,
+                                       const v1::GazeRequest& request,
+                                       uint32_t frame_count) {
+  const std::string port_file =
+      absl::StrCat("/tmp/headeye_service_bench.", getpid(), ".", name, ".port");
+  std::vector<std::string> argv;
+  if (name == "service") {
+    argv = {absl::GetFlag(FLAGS_server_binary), "--listen=127.0.0.1:0",
+            "--port_file=" + port_file, "--log_level=warn",
+            "--max_concurrent_streams=1000"};
+  } else if (name == "floor" || name == "floor_nohint") {
+    argv = {"/proc/self/exe",
+            "--serve_floor=" + port_file,
+            absl::StrCat("--floor_buffer_hint=", name == "floor"),
+            absl::StrCat("--angle=", request.angle_deg()),
+            absl::StrCat("--display_time=", request.display_time_s()),
+            absl::StrCat("--fps=", request.fps()),
+            "--mode=" + absl::GetFlag(FLAGS_mode)};
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--targets: unknown target '", name, "'"));
+  }
+  ServerChild server;
+  if (!server.Start(argv, port_file)) {
+    return absl::UnavailableError(absl::StrCat("cannot start ", argv[0]));
+  }
+  std::remove(port_file.c_str());
+  if (absl::GetFlag(FLAGS_pin)) PinTo(server.pid(), 1);
+
+  std::vector<std::unique_ptr<v1::HeadEyeService::Stub>> stubs;
+  for (int c = 0; c < absl::GetFlag(FLAGS_channels); ++c) {
+    grpc::ChannelArguments args;
+    // One connection per channel: no sharing of subchannels between them.
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    stubs.push_back(v1::HeadEyeService::NewStub(
+        grpc::CreateCustomChannel(absl::StrCat("127.0.0.1:", server.port()),
+                                  grpc::InsecureChannelCredentials(), args)));
+  }
+  const int streams = absl::GetFlag(FLAGS_streams);
+  // Warm-up on the same connections: established, flow-control windows
+  // grown, server threads started.
+  {
+    Driver warmup(stubs, request, frame_count);
+    warmup.Run(streams, Clock::now() + absl::ToChronoNanoseconds(
+                                           absl::GetFlag(FLAGS_warmup)));
+  }
+  Driver driver(stubs, request, frame_count);
+
+  TargetResult result;
+  result.name = name;
+  const double server_cpu_0 = server.CpuSeconds();
+  const double client_cpu_0 = ProcessCpuSeconds();
+  const uint64_t frames_0 = driver.frames();
+  const uint64_t errors_0 = driver.errors();
+  const Clock::time_point start = Clock::now();
+  driver.Run(streams,
+             start + absl::ToChronoNanoseconds(absl::GetFlag(FLAGS_duration)));
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.server_cpu_s = server.CpuSeconds() - server_cpu_0;
+  result.client_cpu_s = ProcessCpuSeconds() - client_cpu_0;
+  result.frames = driver.frames() - frames_0;
+  result.errors = driver.errors() - errors_0;
+  for (const StreamStats& s : driver.TakeStats()) {
+    result.first_us.push_back(s.first_us);
+    result.last_us.push_back(s.last_us);
+  }
+  result.streams = result.first_us.size();
+  server.Stop();
+  return result;
+}
+
+int Run() {
+  if (absl::GetFlag(FLAGS_streams) < 1 || absl::GetFlag(FLAGS_channels) < 1 ||
+      absl::GetFlag(FLAGS_duration) <= absl::ZeroDuration()) {
+    std::cerr << "headeye_service_bench: --streams and --channels must be >= "
+                 "1, --duration > 0\n";
+    return 2;
+  }
+  absl::StatusOr<v1::GazeRequest> request = BenchRequest();
+  if (!request.ok()) {
+    std::cerr << "headeye_service_bench: " << request.status().message()
+              << "\n";
+    return 2;
+  }
+  const uint32_t frame_count =
+      MakeGazePlan(*wire::RequestFromProto(*request))->frame_count;
+  v1::HeadEyeFrame sample;
+  wire::FrameToProto(
+      EvaluateFrame(*MakeGazePlan(*wire::RequestFromProto(*request)),
+                    frame_count / 2),
+      &sample);
+  if (absl::GetFlag(FLAGS_pin) && !PinTo(0, 0)) {
+    std::cerr << "headeye_service_bench: cannot pin to CPU 0 (--pin=false)\n";
+    return 2;
+  }
+
+  std::cout << absl::StrFormat(
+      "request: angle %g deg, display %g s, %g fps, %s: N = %u frames of ~%d "
+      "bytes; %d streams over %d connections, %s per target%s\n\n",
+      request->angle_deg(), request->display_time_s(), request->fps(),
+      absl::GetFlag(FLAGS_mode), frame_count,
+      static_cast<int>(sample.ByteSizeLong()), absl::GetFlag(FLAGS_streams),
+      absl::GetFlag(FLAGS_channels),
+      absl::FormatDuration(absl::GetFlag(FLAGS_duration)),
+      absl::GetFlag(FLAGS_pin) ? "; server on CPU 1, client on CPU 0" : "");
+  std::cout << "| target | streams/s | frames/s | first frame p50/p90/p99 "
+               "ms | last frame p50/p90/p99 ms | server CPU | streams per "
+               "server CPU-s | frames per server CPU-s | client CPU | errors "
+               "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<TargetResult> results;
+  const std::vector<std::string> targets =
+      absl::StrSplit(absl::GetFlag(FLAGS_targets), ',', absl::SkipEmpty());
+  for (const std::string& name : targets) {
+    absl::StatusOr<TargetResult> r = RunTarget(name, *request, frame_count);
+    if (!r.ok()) {
+      std::cerr << "headeye_service_bench: " << r.status().message() << "\n";
+      return 1;
+    }
+    auto ms = [](const std::vector<double>& us, double p) {
+      return Percentile(us, p) / 1000.0;
+    };
+    std::cout << absl::StrFormat(
+        "| %s | %.0f | %.3g M | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | "
+        "%.0f %% | %.0f | %.3g M | %.0f %% | %u |\n",
+        r->name, r->streams / r->seconds, r->frames / r->seconds / 1e6,
+        ms(r->first_us, 0.5), ms(r->first_us, 0.9), ms(r->first_us, 0.99),
+        ms(r->last_us, 0.5), ms(r->last_us, 0.9), ms(r->last_us, 0.99),
+        100 * r->server_cpu_s / r->seconds, r->streams / r->server_cpu_s,
+        r->frames / r->server_cpu_s / 1e6, 100 * r->client_cpu_s / r->seconds,
+        r->errors);
+    std::cout.flush();
+    results.push_back(*std::move(r));
+  }
+  auto find = [&results](const std::string& name) -> const TargetResult* {
+    for (const TargetResult& r : results) {
+      if (r.name == name) return &r;
+    }
+    return nullptr;
+  };
+  const TargetResult* service = find("service");
+  const TargetResult* floor = find("floor");
+  const TargetResult* nohint = find("floor_nohint");
+  std::cout << "\n";
+  if (service != nullptr && floor != nullptr) {
+    std::cout << absl::StrFormat(
+        "floor / service: %.2fx streams/s, %.2fx server CPU per stream\n",
+        (floor->streams / floor->seconds) /
+            (service->streams / service->seconds),
+        (service->server_cpu_s / service->streams) /
+            (floor->server_cpu_s / floor->streams));
+  }
+  if (floor != nullptr && nohint != nullptr) {
+    std::cout << absl::StrFormat(
+        "floor with buffer_hint / without: %.2fx frames/s, %.2fx server CPU "
+        "per frame\n",
+        (floor->frames / floor->seconds) / (nohint->frames / nohint->seconds),
+        (nohint->server_cpu_s / nohint->frames) /
+            (floor->server_cpu_s / floor->frames));
+  }
+  uint64_t errors = 0;
+  for (const TargetResult& r : results) errors += r.errors;
+  return errors == 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace headeye::bench
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "headeye_service_bench [--streams N] [--channels C] [--duration 5s] "
+      "[--angle --display-time --fps --mode] [--targets "
+      "service,floor,floor_nohint] [--pin]");
+  std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
+  std::vector<char*> arg_pointers;
+  for (std::string& arg : args) arg_pointers.push_back(arg.data());
+  absl::ParseCommandLine(static_cast<int>(arg_pointers.size()),
+                         arg_pointers.data());
+  const std::string serve_floor = absl::GetFlag(FLAGS_serve_floor);
+  if (!serve_floor.empty()) return headeye::bench::ServeFloor(serve_floor);
+  return headeye::bench::Run();
+}
