@@ -1,0 +1,351 @@
+#!/usr/bin/python3
+"""Checks deploy/k8s against the real server, the Dockerfile and itself.
+
+The manifests are parsed as YAML and every claim that could drift from the
+code is compared with its source: the server's flags and defaults come from
+`headeye-server --helpfull` (so a renamed or removed flag, or a changed
+default, fails here rather than in a crash-looping pod), the user and port
+from the Dockerfile, and the server is started with the Deployment's own
+arguments (only --listen moved to a free loopback port) to show that it
+accepts them, turns healthy, and exits 0 on SIGTERM.
+
+Environment: HEADEYE_SERVER and HEADEYE_CLI, the two binaries (set by
+tests/deploy/CMakeLists.txt).
+"""
+
+import os
+import pathlib
+import re
+import signal
+import socket
+import subprocess
+import time
+import unittest
+
+import yaml
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+K8S = ROOT / "deploy" / "k8s"
+SERVER = os.environ.get("HEADEYE_SERVER", "")
+CLI = os.environ.get("HEADEYE_CLI", "")
+
+_DURATION_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0, "m": 60.0, "h": 3600.0}
+
+
+def parse_duration(text):
+    """Seconds in an absl duration ("10s", "1m30s", "250ms", "0", "inf")."""
+    text = text.strip().strip('"')
+    if text in ("inf", "+inf"):
+        return float("inf")
+    if text == "0":
+        return 0.0
+    parts = re.findall(r"(\d+(?:\.\d*)?|\.\d+)(ns|us|ms|s|m|h)", text)
+    if not parts or "".join(n + u for n, u in parts) != text:
+        raise ValueError(f"not an absl duration: {text!r}")
+    return sum(float(n) * _DURATION_UNITS[u] for n, u in parts)
+
+
+def server_flags():
+    """{flag name: (help text, default as printed)} from --helpfull."""
+    run = subprocess.run([SERVER, "--helpfull"], capture_output=True, text=True, timeout=30)
+    text = run.stdout + run.stderr
+    flags = {}
+    blocks = re.split(r"\n(?=    --\w)", text)
+    for block in blocks:
+        # The last flag's block runs on into the usage footer, so the match
+        # stops at the first "); default: ...;".
+        match = re.match(r"\s*--(\w+) \((.*?)\);\s+default: ([^\n]*?);", block, re.DOTALL)
+        if match:
+            help_text = " ".join(match.group(2).split())
+            flags[match.group(1)] = (help_text, match.group(3).strip())
+    return flags
+
+
+def parse_args(args):
+    """{name: value} of `--name=value` arguments; a bare `--name` is "true".
+
+    Names are given with underscores, as absl spells them; the server also
+    takes dashes (--shutdown-grace), so those are rewritten the same way.
+    """
+    parsed = {}
+    for arg in args:
+        match = re.fullmatch(r"--([\w-]+)(?:=(.*))?", arg)
+        if not match:
+            raise ValueError(f"argument {arg!r} is not --name=value")
+        name = match.group(1).replace("-", "_")
+        parsed[name] = match.group(2) if match.group(2) is not None else "true"
+    return parsed
+
+
+def parse_quantity(text):
+    """A Kubernetes quantity as a float (CPU in cores, memory in bytes)."""
+    text = str(text)
+    suffixes = {"m": 1e-3, "Ki": 2**10, "Mi": 2**20, "Gi": 2**30, "k": 1e3, "M": 1e6, "G": 1e9}
+    for suffix, factor in suffixes.items():
+        if text.endswith(suffix):
+            return float(text[: -len(suffix)]) * factor
+    return float(text)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def load_manifests():
+    kustomization = yaml.safe_load((K8S / "kustomization.yaml").read_text())
+    docs = {}
+    for name in kustomization["resources"]:
+        for doc in yaml.safe_load_all((K8S / name).read_text()):
+            if doc:
+                docs[(doc["kind"], doc["metadata"]["name"])] = doc
+    return kustomization, docs
+
+
+def dockerfile():
+    """The runtime stage's USER, EXPOSE, ENTRYPOINT and CMD."""
+    text = (ROOT / "Dockerfile").read_text()
+    runtime = text.split("\nFROM ")[-1]
+    user = re.search(r"^USER (\d+):(\d+)$", runtime, re.M)
+    expose = re.findall(r"^EXPOSE (\d+)$", runtime, re.M)
+    entrypoint = re.search(r"^ENTRYPOINT (\[.*\])$", runtime, re.M)
+    cmd = re.search(r"^CMD (\[.*\])$", runtime, re.M)
+    return {
+        "uid": int(user.group(1)),
+        "gid": int(user.group(2)),
+        "expose": [int(p) for p in expose],
+        "entrypoint": yaml.safe_load(entrypoint.group(1)),
+        "cmd": yaml.safe_load(cmd.group(1)),
+    }
+
+
+class ManifestTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        if not SERVER or not CLI:
+            raise RuntimeError("set HEADEYE_SERVER and HEADEYE_CLI")
+        cls.kustomization, cls.docs = load_manifests()
+        cls.flags = server_flags()
+        cls.image = dockerfile()
+        cls.deployment = cls.docs[("Deployment", "headeye")]
+        cls.pod = cls.deployment["spec"]["template"]["spec"]
+        (cls.container,) = cls.pod["containers"]
+        cls.args = parse_args(cls.container["args"])
+
+    def effective(self, flag):
+        """The flag's value in the Deployment, else the server's default."""
+        if flag in self.args:
+            return self.args[flag]
+        return self.flags[flag][1].strip('"')
+
+    def container_port(self):
+        (port,) = self.container["ports"]
+        return port
+
+    def test_kustomization_lists_every_manifest(self):
+        files = sorted(p.name for p in K8S.glob("*.yaml") if p.name != "kustomization.yaml")
+        self.assertEqual(sorted(self.kustomization["resources"]), files)
+        self.assertEqual(self.kustomization["namespace"], "headeye")
+        names = [i["name"] for i in self.kustomization["images"]]
+        self.assertIn(self.container["image"].split(":")[0], names)
+        for doc in self.docs.values():
+            self.assertNotIn("namespace", doc["metadata"], "kustomization.yaml sets it")
+
+    def test_helpfull_was_parsed(self):
+        # The parse itself is checked, so that an empty result cannot make the
+        # flag checks below pass vacuously.
+        for flag in ("listen", "max_concurrent_streams", "shutdown_grace",
+                     "max_connection_age", "log_level"):
+            self.assertIn(flag, self.flags, f"--{flag} is not in headeye-server --helpfull")
+
+    def test_every_argument_is_a_server_flag_with_a_valid_value(self):
+        for name, value in self.args.items():
+            self.assertIn(name, self.flags, f"the Deployment passes --{name}, which the server lacks")
+        self.assertRegex(self.args["listen"], r"^(0\.0\.0\.0|\[::\]):\d+$",
+                         "a pod must listen on all its addresses, not loopback")
+        self.assertGreater(int(self.args["max_concurrent_streams"]), 0)
+        self.assertIn(self.args["log_level"], ("trace", "debug", "info", "warn", "error"))
+        self.assertIn(self.args["log_level"], self.flags["log_level"][0])
+        for flag in ("shutdown_grace", "max_connection_age"):
+            parse_duration(self.args[flag])
+
+    def test_server_defaults_are_the_named_constants(self):
+        # server/server_options.h names the defaults; --helpfull shows what
+        # the binary really uses. Both must agree, and the manifest relies on
+        # them where it leaves a flag out.
+        header = (ROOT / "server" / "server_options.h").read_text()
+
+        def constant(name):
+            match = re.search(rf"\b{name}(?:\[\])? =\s*([^;]+);", header)
+            self.assertIsNotNone(match, f"{name} is not in server/server_options.h")
+            return match.group(1).strip()
+
+        self.assertEqual(self.flags["listen"][1], constant("kDefaultListen"))
+        self.assertEqual(int(self.flags["max_concurrent_streams"][1]),
+                         int(constant("kDefaultMaxConcurrentStreams")))
+        self.assertEqual(parse_duration(self.flags["shutdown_grace"][1]),
+                         float(constant("kDefaultShutdownGraceSeconds")))
+        self.assertEqual(parse_duration(self.flags["max_connection_age"][1]),
+                         float(constant("kDefaultMaxConnectionAgeSeconds")))
+        self.assertEqual(self.flags["log_level"][1], constant("kDefaultLogLevel"))
+        self.assertEqual(int(constant("kDefaultPort")),
+                         int(constant("kDefaultListen").strip('"').rsplit(":", 1)[1]))
+
+    def test_max_connection_age_is_set(self):
+        # 0 (the server's default) never closes a connection, so clients
+        # would never re-resolve and never reach pods added by a scale-out.
+        age = parse_duration(self.args["max_connection_age"])
+        self.assertGreater(age, 0)
+        self.assertLess(age, float("inf"))
+
+    def test_ports_agree_everywhere(self):
+        port = self.container_port()
+        listen_port = int(self.args["listen"].rsplit(":", 1)[1])
+        self.assertEqual(port["containerPort"], listen_port)
+        self.assertEqual(port["protocol"], "TCP")
+        self.assertIn(listen_port, self.image["expose"])
+        default_port = int(self.flags["listen"][1].strip('"').rsplit(":", 1)[1])
+        self.assertEqual(listen_port, default_port,
+                         "the image's HEALTHCHECK and clients assume the default port")
+        for probe in ("startupProbe", "readinessProbe", "livenessProbe"):
+            grpc = self.container[probe]["grpc"]
+            self.assertEqual(grpc["port"], listen_port, probe)
+            # The server reports its overall health under the empty name.
+            self.assertEqual(grpc.get("service", ""), "", probe)
+            self.assertNotIn("httpGet", self.container[probe])
+            self.assertNotIn("exec", self.container[probe])
+        for name in ("headeye", "headeye-headless"):
+            service = self.docs[("Service", name)]
+            (service_port,) = service["spec"]["ports"]
+            self.assertIn(service_port["targetPort"], (port["name"], listen_port), name)
+            self.assertEqual(service_port["port"], listen_port, name)
+
+    def test_security_settings(self):
+        pod_security = self.pod["securityContext"]
+        security = self.container["securityContext"]
+        self.assertIs(pod_security["runAsNonRoot"], True)
+        self.assertIs(security["runAsNonRoot"], True)
+        self.assertEqual(pod_security["runAsUser"], self.image["uid"])
+        self.assertEqual(pod_security["runAsGroup"], self.image["gid"])
+        self.assertNotEqual(self.image["uid"], 0)
+        self.assertIs(security["readOnlyRootFilesystem"], True)
+        self.assertIs(security["allowPrivilegeEscalation"], False)
+        self.assertIs(security.get("privileged", False), False)
+        self.assertEqual(security["capabilities"]["drop"], ["ALL"])
+        self.assertIs(self.pod["automountServiceAccountToken"], False)
+
+    def test_resources(self):
+        resources = self.container["resources"]
+        for kind in ("cpu", "memory"):
+            request = parse_quantity(resources["requests"][kind])
+            limit = parse_quantity(resources["limits"][kind])
+            self.assertGreater(request, 0, kind)
+            self.assertLessEqual(request, limit, kind)
+
+    def test_termination_grace_outlasts_the_server_shutdown(self):
+        grace = parse_duration(self.effective("shutdown_grace"))
+        pre_stop = 0.0
+        hook = self.container.get("lifecycle", {}).get("preStop", {})
+        if "exec" in hook:
+            command = hook["exec"]["command"]
+            self.assertEqual(command[0], "sleep")
+            pre_stop = float(command[1])
+        elif "sleep" in hook:
+            pre_stop = float(hook["sleep"]["seconds"])
+        # The kubelet counts the preStop hook inside the grace period, so the
+        # SIGKILL comes terminationGracePeriodSeconds after the hook starts.
+        self.assertGreater(self.pod["terminationGracePeriodSeconds"], pre_stop + grace)
+
+    def test_services(self):
+        labels = self.deployment["spec"]["template"]["metadata"]["labels"]
+        selector = self.deployment["spec"]["selector"]["matchLabels"]
+        self.assertTrue(selector.items() <= labels.items())
+        headless = self.docs[("Service", "headeye-headless")]["spec"]
+        normal = self.docs[("Service", "headeye")]["spec"]
+        self.assertEqual(headless["clusterIP"], "None")
+        self.assertNotEqual(normal.get("clusterIP"), "None")
+        self.assertEqual(normal.get("type", "ClusterIP"), "ClusterIP")
+        for spec in (headless, normal):
+            self.assertTrue(spec["selector"].items() <= labels.items())
+            self.assertFalse(spec.get("publishNotReadyAddresses", False))
+
+    def test_autoscaler_and_disruption_budget(self):
+        hpa = self.docs[("HorizontalPodAutoscaler", "headeye")]
+        self.assertEqual(hpa["apiVersion"], "autoscaling/v2")
+        target = hpa["spec"]["scaleTargetRef"]
+        self.assertEqual((target["apiVersion"], target["kind"], target["name"]),
+                         ("apps/v1", "Deployment", self.deployment["metadata"]["name"]))
+        (metric,) = hpa["spec"]["metrics"]
+        self.assertEqual(metric["resource"]["name"], "cpu")
+        self.assertEqual(metric["resource"]["target"]["type"], "Utilization")
+        self.assertIn("cpu", self.container["resources"]["requests"],
+                      "CPU utilization is relative to the request")
+        low, high = hpa["spec"]["minReplicas"], hpa["spec"]["maxReplicas"]
+        self.assertGreaterEqual(low, 2)
+        self.assertGreaterEqual(high, low)
+        pdb = self.docs[("PodDisruptionBudget", "headeye")]
+        self.assertEqual(pdb["apiVersion"], "policy/v1")
+        labels = self.deployment["spec"]["template"]["metadata"]["labels"]
+        self.assertTrue(pdb["spec"]["selector"]["matchLabels"].items() <= labels.items())
+        # A drain must always be possible and must leave a pod serving.
+        if "maxUnavailable" in pdb["spec"]:
+            self.assertGreaterEqual(pdb["spec"]["maxUnavailable"], 1)
+            self.assertLess(pdb["spec"]["maxUnavailable"], low)
+        else:
+            self.assertLess(pdb["spec"]["minAvailable"], low)
+            self.assertGreaterEqual(pdb["spec"]["minAvailable"], 1)
+
+    def test_image_entrypoint_and_default_listen(self):
+        self.assertEqual(pathlib.PurePath(self.image["entrypoint"][0]).name, "headeye-server")
+        cmd = parse_args(self.image["cmd"])
+        self.assertEqual(cmd["listen"], f"0.0.0.0:{self.container_port()['containerPort']}")
+
+    def test_server_starts_with_the_deployment_arguments(self):
+        args = dict(self.args)
+        port = free_port()
+        args["listen"] = f"127.0.0.1:{port}"
+        server = subprocess.Popen([SERVER] + [f"--{k}={v}" for k, v in args.items()],
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            healthy = None
+            deadline = time.monotonic() + 20
+            while time.monotonic() < deadline and server.poll() is None:
+                health = subprocess.run([CLI, "health", f"--target=127.0.0.1:{port}"],
+                                        capture_output=True, text=True, timeout=15)
+                if health.returncode == 0:
+                    healthy = health
+                    break
+                time.sleep(0.1)
+            self.assertIsNone(server.poll(), "the server exited with the Deployment's arguments")
+            self.assertIsNotNone(healthy, "the server did not turn healthy in 20 s")
+            self.assertIn("SERVING", healthy.stdout)
+            server.send_signal(signal.SIGTERM)
+            grace = parse_duration(args["shutdown_grace"])
+            self.assertEqual(server.wait(timeout=grace + 10), 0)
+        finally:
+            if server.poll() is None:
+                server.kill()
+            output = server.communicate()[0]
+        self.assertIn(str(port), output, "the start-up line names the address")
+
+
+class HelpersTest(unittest.TestCase):
+    def test_parse_duration(self):
+        self.assertEqual(parse_duration("10s"), 10.0)
+        self.assertEqual(parse_duration("1m30s"), 90.0)
+        self.assertEqual(parse_duration("250ms"), 0.25)
+        self.assertEqual(parse_duration("0"), 0.0)
+        self.assertEqual(parse_duration("inf"), float("inf"))
+        for bad in ("", "10", "s", "10 s", "1x"):
+            with self.assertRaises(ValueError):
+                parse_duration(bad)
+
+    def test_parse_quantity(self):
+        self.assertEqual(parse_quantity("250m"), 0.25)
+        self.assertEqual(parse_quantity("1"), 1.0)
+        self.assertEqual(parse_quantity("64Mi"), 64 * 2**20)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
