@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 mkdir -p out
-bin=build
+# The build directory scripts/build.sh used (BUILD_DIR overrides both).
+bin=${BUILD_DIR:-build}
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 "$bin/server/headeye-server" --listen "127.0.0.1:$port" &
 server=$!
