@@ -213,8 +213,22 @@ build_begin=$(date +%s)
 if ! timeout "$build_timeout" "${bud[@]}" -t "$image" . >"$work/build.log" 2>&1; then
   tail -n 60 "$work/build.log"
   fail "image build failed or took longer than ${build_timeout}s"
-fi
-grep -E '^(\[[0-9]+/[0-9]+\] )?STEP [0-9]+/[0-9]+: (FROM|RUN)|^runtime packages:' "$work/build.log" | cut -c1-120 || true
+fi &
+build_job=$!
+# Each step's start, in seconds from the build's start (buildah prints no
+# times), read off the log as it grows.
+seen=0
+while kill -0 "$build_job" 2>/dev/null; do
+  sleep 1
+  steps=$(grep -cE '^(\[[0-9]+/[0-9]+\] )?STEP [0-9]+/[0-9]+: ' "$work/build.log" 2>/dev/null || true)
+  if ((steps > seen)); then
+    grep -E '^(\[[0-9]+/[0-9]+\] )?STEP [0-9]+/[0-9]+: ' "$work/build.log" | sed -n "$((seen + 1)),${steps}p" |
+      while IFS= read -r line; do printf '  [%4ds] %s\n' "$(($(date +%s) - build_begin))" "${line:0:100}"; done
+    seen=$steps
+  fi
+done
+wait "$build_job" || exit 1
+grep -E '^runtime packages:' "$work/build.log" || true
 log "image built in $(($(date +%s) - build_begin))s ($(grep -c '^--> Using cache' "$work/build.log" || true) steps from the cache)"
 # The build stage's last layer has no tag and no child, so a prune would
 # take its whole chain (the -dev package installs with it); a tag keeps it
