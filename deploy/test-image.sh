@@ -18,8 +18,9 @@
 #
 #   deploy/test-image.sh
 #
-# Environment: HEADEYE_CLI (the host CLI; default build/client/headeye, as
-# scripts/build.sh makes it), HEADEYE_IMAGE (default localhost/headeye:test),
+# Environment: HEADEYE_CLI (the host CLI; default $BUILD_DIR/client/headeye,
+# BUILD_DIR defaulting to build, as scripts/build.sh makes it),
+# HEADEYE_IMAGE (default localhost/headeye:test),
 # HEADEYE_IMAGE_BUILD_TIMEOUT (seconds for the image build, default 1500),
 # STORAGE_DRIVER (containers-storage driver; vfs is chosen by itself when
 # overlay does not work here). Runs as root (chroot isolation needs it).
@@ -29,7 +30,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 image=${HEADEYE_IMAGE:-localhost/headeye:test}
-cli=${HEADEYE_CLI:-build/client/headeye}
+cli=${HEADEYE_CLI:-${BUILD_DIR:-build}/client/headeye}
 build_timeout=${HEADEYE_IMAGE_BUILD_TIMEOUT:-1500}
 max_image_bytes=150000000
 start_time=$(date +%s)
@@ -42,7 +43,7 @@ fail() {
 
 if [ "$(id -u)" -ne 0 ]; then
   if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then
-    exec sudo -n --preserve-env=HEADEYE_CLI,HEADEYE_IMAGE,HEADEYE_IMAGE_BUILD_TIMEOUT,STORAGE_DRIVER "$0" "$@"
+    exec sudo -n --preserve-env=BUILD_DIR,HEADEYE_CLI,HEADEYE_IMAGE,HEADEYE_IMAGE_BUILD_TIMEOUT,STORAGE_DRIVER "$0" "$@"
   fi
   fail "needs root (buildah's chroot isolation and debootstrap do); run it with sudo"
 fi
