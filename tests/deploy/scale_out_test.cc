@@ -152,28 +152,64 @@ TEST_F(ScaleOutTest, CallsSpreadOverEveryServer) {
   request.display_time_s = 1;
   request.fps = 30;
   const std::vector<Frame> want = LocalFrames(request);
-  constexpr int kCalls = 30;
-  for (int call = 0; call < kCalls; ++call) {
+  auto call = [&](int n) {
     std::vector<Frame> got;
     const absl::Status status =
         (*backend)->Synthesize(request, 0, [&got](const Frame& f) {
           got.push_back(f);
           return absl::OkStatus();
         });
-    ASSERT_TRUE(status.ok()) << "call " << call << ": " << status;
+    ASSERT_TRUE(status.ok()) << "call " << n << ": " << status;
     ExpectSameFrames(got, want);
-  }
+  };
 
-  const std::array<size_t, kServers> calls = CallsPerServer(kCalls);
+  // The channel connects to all three at once, but its first calls may
+  // leave while only some connections are up (round_robin picks among the
+  // ready ones), so calls go on until every server has served one (at most
+  // 1000 calls or 20 s): a channel that never reaches a server fails here.
+  constexpr int kMaxWarmUpCalls = 1000;
+  int warm_up = 0;
+  std::array<size_t, kServers> before{};
+  const auto warm_up_deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  for (;;) {
+    size_t served = 0;
+    for (int i = 0; i < kServers; ++i) {
+      before[i] = LoggedCalls(i).size();
+      served += before[i] > 0 ? 1 : 0;
+    }
+    if (served == kServers || warm_up >= kMaxWarmUpCalls ||
+        std::chrono::steady_clock::now() > warm_up_deadline) {
+      break;
+    }
+    ASSERT_NO_FATAL_FAILURE(call(warm_up));
+    ++warm_up;
+    // Connecting can take a while on a loaded machine (100 calls here once).
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  for (int i = 0; i < kServers; ++i) {
+    ASSERT_GT(before[i], 0u)
+        << "server " << i << " (port " << servers_[i].port() << ") got none of "
+        << warm_up << " calls";
+  }
+  // Wait until every warm-up call is logged before counting afresh.
+  before = CallsPerServer(warm_up);
+  ASSERT_EQ(before[0] + before[1] + before[2], static_cast<size_t>(warm_up));
+
+  // With all three connected, round_robin takes them in turn: 10 each.
+  constexpr int kCalls = 30;
+  for (int n = 0; n < kCalls; ++n) ASSERT_NO_FATAL_FAILURE(call(n));
+  const std::array<size_t, kServers> after = CallsPerServer(warm_up + kCalls);
+  std::array<size_t, kServers> calls{};
+  for (int i = 0; i < kServers; ++i) calls[i] = after[i] - before[i];
   // Every call is logged by exactly one server.
   EXPECT_EQ(calls[0] + calls[1] + calls[2], static_cast<size_t>(kCalls));
-  std::cout << "calls per server: " << absl::StrJoin(calls, ", ") << "\n";
-  // round_robin takes the ready connections in turn: 10 each once all three
-  // are connected. The first call may leave before the channel has
-  // connected to every server, so a little slack is allowed; a pick_first
-  // channel would put all 30 on one server.
+  std::cout << "after " << warm_up << " warm-up calls, " << kCalls
+            << " calls per server: " << absl::StrJoin(calls, ", ") << "\n";
+  // One off is allowed, for a connection that blips; pick_first would put
+  // all 30 on one server.
   for (int i = 0; i < kServers; ++i) {
-    EXPECT_GE(calls[i], 8u)
+    EXPECT_GE(calls[i], static_cast<size_t>(kCalls / kServers - 1))
         << "server " << i << " (port " << servers_[i].port() << ") got "
         << calls[i] << " of " << kCalls << " calls";
   }
