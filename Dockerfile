@@ -27,6 +27,7 @@ RUN apt-get update -qq \
       protobuf-compiler protobuf-compiler-grpc \
       libspdlog-dev libfmt-dev \
       libtinygltf-dev nlohmann-json3-dev libcairo2-dev \
+ && apt-get clean \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin
 
 WORKDIR /src
@@ -55,6 +56,7 @@ COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive xargs -a /tmp/runtime-packages.txt \
       apt-get install -y -qq --no-install-recommends \
+ && apt-get clean \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/log/apt /var/log/dpkg.log \
       /tmp/runtime-packages.txt
 
