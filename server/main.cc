@@ -4,6 +4,7 @@
 // server reflection) until SIGTERM or SIGINT, then stops in order.
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -68,17 +69,39 @@ void OnStopSignal(int /*signal*/) {
   [[maybe_unused]] ssize_t n = write(wake_pipe[1], &byte, 1);
 }
 
+sigset_t StopSignals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  return signals;
+}
+
+// Installs the handler and blocks both signals in this thread, before any
+// other thread exists, so that every thread gRPC starts inherits the block
+// and the signals reach only the main thread once WaitForStopSignal
+// unblocks them (a signal that arrives earlier waits, pending). Without
+// that a gRPC thread parked in a futex could take the signal, and under
+// ThreadSanitizer, which runs handlers at the thread's next intercepted
+// call, the handler would not run at all.
 bool InstallStopHandlers() {
   if (pipe2(wake_pipe, O_CLOEXEC) != 0) return false;
   struct sigaction action = {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;
+  // No SA_RESTART: the main thread's read() must return (EINTR) for the
+  // handler to run under ThreadSanitizer, which defers handlers to the end
+  // of the interrupted call; a restarted read would never end.
+  action.sa_flags = 0;
+  const sigset_t signals = StopSignals();
   return sigaction(SIGTERM, &action, nullptr) == 0 &&
-         sigaction(SIGINT, &action, nullptr) == 0;
+         sigaction(SIGINT, &action, nullptr) == 0 &&
+         pthread_sigmask(SIG_BLOCK, &signals, nullptr) == 0;
 }
 
 void WaitForStopSignal() {
+  const sigset_t signals = StopSignals();
+  pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);
   char byte;
   while (read(wake_pipe[0], &byte, 1) < 0 && errno == EINTR) {
   }
