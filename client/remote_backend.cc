@@ -160,8 +160,10 @@ std::shared_ptr<grpc::Channel> MakeChannel(const RemoteOptions& options) {
   const int backoff_ms = static_cast<int>(
       std::clamp<int64_t>(absl::ToInt64Milliseconds(options.initial_backoff), 1,
                           absl::ToInt64Milliseconds(kMaxBackoff)));
+  // Reconnect soon after a server restart. GRPC_ARG_MIN_RECONNECT_BACKOFF_MS
+  // is left alone: gRPC uses it as the minimum connect timeout (20 s), and a
+  // short one fails every connection that takes longer to set up.
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, backoff_ms);
-  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, backoff_ms);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS,
               static_cast<int>(absl::ToInt64Milliseconds(kMaxBackoff)));
   return grpc::CreateCustomChannel(options.target,
