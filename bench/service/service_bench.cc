@@ -190,6 +190,8 @@ int ServeFloor(const std::string& port_file) {
 
 // ---- The driver. ----
 
+// Pins thread `pid` (0: the calling thread) to `cpu`; threads it starts
+// later, and processes it spawns, inherit that.
 bool PinTo(pid_t pid, int cpu) {
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -417,11 +419,16 @@ absl::StatusOr<TargetResult> RunTarget(const std::string& name,
         absl::StrCat("--targets: unknown target '", name, "'"));
   }
   ServerChild server;
-  if (!server.Start(argv, port_file)) {
+  // A child inherits the affinity of the thread that spawns it, and every
+  // thread it starts inherits it in turn: spawn from CPU 1, come back.
+  const bool pin = absl::GetFlag(FLAGS_pin);
+  if (pin) PinTo(0, 1);
+  const bool started = server.Start(argv, port_file);
+  if (pin) PinTo(0, 0);
+  if (!started) {
     return absl::UnavailableError(absl::StrCat("cannot start ", argv[0]));
   }
   std::remove(port_file.c_str());
-  if (absl::GetFlag(FLAGS_pin)) PinTo(server.pid(), 1);
 
   std::vector<std::unique_ptr<v1::HeadEyeService::Stub>> stubs;
   for (int c = 0; c < absl::GetFlag(FLAGS_channels); ++c) {
