@@ -286,9 +286,13 @@ TEST_F(ServiceTest, ResumeFromStartFrameEqualsTheStreamsSuffix) {
   }
 }
 
-// Coalesced writes (buffer_hint) must not strand the last frames: clips of
-// one frame (resumed at N - 1), two frames (a whole 2-frame clip and a
-// resume at N - 2) and a long clip all complete well within the deadline.
+// Coalesced writes (buffer_hint) must not strand the frames: clips of one
+// frame (resumed at N - 1), two frames (a whole 2-frame clip and a resume at
+// N - 2), a short and a long clip all complete well within the deadline.
+// Each call has a connection of its own: a hinted first write that carries
+// the initial metadata (instead of sending it first) hangs the first stream
+// of a fresh connection, while a connection that has carried a stream
+// already hides it.
 TEST_F(ServiceTest, ShortAndLongStreamsCompleteWithinTheDeadline) {
   struct Case {
     v1::GazeRequest request;
@@ -300,13 +304,18 @@ TEST_F(ServiceTest, ShortAndLongStreamsCompleteWithinTheDeadline) {
       {MakeRequest(55, 2.0, 60, v1::SYNTHESIS_MODE_PAPER, 119), 2},
       {MakeRequest(30, 1.0, 0.5), 2},
       {MakeRequest(30, 1.0, 0.5, v1::SYNTHESIS_MODE_GAZE_LOCKED, 1), 1},
+      {MakeRequest(40, 1.0, 30), 33},
       {MakeRequest(55, 60, 1000), 60001},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.request.ShortDebugString());
+    grpc::ChannelArguments own_connection;
+    own_connection.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    auto stub =
+        v1::HeadEyeService::NewStub(server_->NewChannel(own_connection));
     const auto start = std::chrono::steady_clock::now();
     const StreamResult stream =
-        ReadStream(*stub_, c.request, milliseconds(5000));
+        ReadStream(*stub, c.request, milliseconds(5000));
     EXPECT_TRUE(stream.status.ok())
         << stream.status.error_code() << " " << stream.status.error_message();
     EXPECT_EQ(stream.frames.size(), c.frames);
