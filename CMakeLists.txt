@@ -19,6 +19,12 @@ add_compile_options(-Wall -Wextra -Werror)
 if(HEADEYE_SANITIZE)
   add_compile_options(-fsanitize=${HEADEYE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HEADEYE_SANITIZE})
+  if(HEADEYE_SANITIZE MATCHES "thread")
+    # GCC 12 warns (-Wtsan) that TSan cannot see atomic_thread_fence, which
+    # Debian's abseil headers use; that warning is about the system headers,
+    # not our code, and must not stop the build.
+    add_compile_options(-Wno-error=tsan)
+  endif()
 endif()
 
 find_package(absl REQUIRED)
