@@ -187,9 +187,8 @@ int RunServer(const ServerOptions& options,
       (*server)->service().streams_in_flight(),
       absl::FormatDuration(options.shutdown_grace));
   (*server)->Shutdown(options.shutdown_grace);
-  spdlog::info("stopped in {}; {} frames served in all",
-               absl::FormatDuration(absl::Trunc(absl::Now() - stop_start,
-                                                absl::Milliseconds(1))),
+  spdlog::info("stopped in {:.1f} ms; {} frames served in all",
+               absl::ToDoubleMilliseconds(absl::Now() - stop_start),
                (*server)->service().frames_generated());
   return 0;
 }
