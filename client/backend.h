@@ -13,10 +13,9 @@
 #include <memory>
 #include <string>
 
-#include "absl/time/time.h"
-
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"

@@ -24,8 +24,8 @@ namespace {
 absl::Status WithFlag(const absl::Status& status) {
   const std::string field = InvalidField(status);
   if (field.empty()) return status;
-  return absl::Status(status.code(),
-                      absl::StrCat(FlagForField(field), ": ", status.message()));
+  return absl::Status(
+      status.code(), absl::StrCat(FlagForField(field), ": ", status.message()));
 }
 
 // Output that only appears under its final name once it is complete, so a
@@ -67,8 +67,8 @@ class OutputFile {
 absl::Status Synth(const CliOptions& options, const GazeRequest& request,
                    Backend& backend, std::ostream& stdout_stream) {
   if (IsBinaryFormat(options.format) && options.out.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--out: required for the binary format ", options.format));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--out: required for the binary format ", options.format));
   }
   std::optional<OutputFile> file;
   std::ostream* out = &stdout_stream;
@@ -209,9 +209,8 @@ absl::StatusOr<RequestFlags> ParseRequestFlags(const RequestFlagText& text) {
     if (!n.text.has_value()) continue;
     double value = 0;
     if (!absl::SimpleAtod(*n.text, &value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(n.flag, ": must be a number (", n.range, "); got '",
-                       *n.text, "'"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          n.flag, ": must be a number (", n.range, "); got '", *n.text, "'"));
     }
     *n.value = value;
   }
@@ -252,7 +251,8 @@ absl::StatusOr<GazeRequest> BuildRequest(const RequestFlags& flags) {
     const char* what;
   };
   for (const Required& r :
-       {Required{flags.angle_deg, "--angle", "target yaw in degrees, [-90, 90]"},
+       {Required{flags.angle_deg, "--angle",
+                 "target yaw in degrees, [-90, 90]"},
         Required{flags.display_time_s, "--display-time",
                  "display time in seconds, (0, 60]"},
         Required{flags.fps, "--fps", "frame rate in Hz, (0, 1000]"}}) {
@@ -268,7 +268,8 @@ absl::StatusOr<GazeRequest> BuildRequest(const RequestFlags& flags) {
   request.display_time_s = *flags.display_time_s;
   request.fps = *flags.fps;
   request.mode = *mode;
-  if (absl::Status s = ValidateGazeRequest(request); !s.ok()) return WithFlag(s);
+  if (absl::Status s = ValidateGazeRequest(request); !s.ok())
+    return WithFlag(s);
   return request;
 }
 

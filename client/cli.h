@@ -58,7 +58,7 @@ int ReportError(const absl::Status& status, std::ostream& err);
 struct CliOptions {
   std::string command;  // "synth", "plan", "plot" or "health".
   RequestFlags request;
-  bool local = false;   // --local: the model in-process, no server.
+  bool local = false;  // --local: the model in-process, no server.
   RemoteOptions remote;
   std::string format = "csv";  // --format, see FrameFormats().
   std::string out;             // --out; empty = standard output.

@@ -109,9 +109,9 @@ absl::StatusOr<std::unique_ptr<FrameWriter>> MakeFrameWriter(
   if (format == "gltf") return MakeGltfWriter(GltfContainer::kJson, out);
   if (format == "glb") return MakeGltfWriter(GltfContainer::kBinary, out);
   if (format == "bvh") return MakeBvhWriter(out);
-  return absl::InvalidArgumentError(
-      absl::StrCat("format must be one of ", absl::StrJoin(FrameFormats(), ", "),
-                   "; got '", std::string(format), "'"));
+  return absl::InvalidArgumentError(absl::StrCat(
+      "format must be one of ", absl::StrJoin(FrameFormats(), ", "), "; got '",
+      std::string(format), "'"));
 }
 
 }  // namespace headeye::client

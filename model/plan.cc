@@ -63,12 +63,13 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
   plan.request = request;
   // Model-spec D2. +0.0 folds a requested -0 into 0.
   plan.abs_angle_deg = std::fabs(request.angle_deg) + 0.0;
-  plan.sign = request.angle_deg > 0 ? 1.0 : (request.angle_deg < 0 ? -1.0 : 0.0);
+  plan.sign =
+      request.angle_deg > 0 ? 1.0 : (request.angle_deg < 0 ? -1.0 : 0.0);
   plan.model_display_time_s =
       std::clamp(request.display_time_s, tables.rows.front().display_time_s,
                  tables.rows.back().display_time_s);
-  plan.parameters = EvaluateParameters(tables, plan.abs_angle_deg,
-                                       plan.model_display_time_s);
+  plan.parameters =
+      EvaluateParameters(tables, plan.abs_angle_deg, plan.model_display_time_s);
   const ParameterSet<double>& p = plan.parameters;
   const double s = plan.sign;
   const double a = plan.abs_angle_deg;
@@ -88,10 +89,9 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
   // Timeline (model-spec D6): t_E2 = T^E_1, t_E3 = t_E2 + T^E_2,
   // t_E4 = t_E3 + T^E_3, t_H2 = T^H_1, t_H3 = t_H2 + T^H_2.
   plan.eye_latency = MakePart(0.0, p.eye_latency, fps30, 0.0, {});
-  plan.eye_saccade =
-      MakePart(plan.eye_latency.end_s, p.eye_saccade_duration, fps30,
-               paper ? s * p.eye_saccade_angle : s * a,
-               tables.eye_saccade_shape);
+  plan.eye_saccade = MakePart(plan.eye_latency.end_s, p.eye_saccade_duration,
+                              fps30, paper ? s * p.eye_saccade_angle : s * a,
+                              tables.eye_saccade_shape);
   const PartPlan paper_vor =
       MakePart(plan.eye_saccade.end_s, p.eye_vor_duration, fps30,
                -s * p.eye_vor_angle, tables.eye_vor_shape);
@@ -109,7 +109,8 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
     // [t_E3, max(t_E3, t_H3)). Its amplitude is read off the curve, so the
     // plan stays consistent with the frames, OMR clamp included.
     plan.eye_vor = paper_vor;
-    plan.eye_vor.end_s = std::max(plan.eye_saccade.end_s, plan.head_movement.end_s);
+    plan.eye_vor.end_s =
+        std::max(plan.eye_saccade.end_s, plan.head_movement.end_s);
     plan.eye_vor.duration_s = plan.eye_vor.end_s - plan.eye_vor.start_s;
     plan.eye_vor.amplitude_deg =
         plan.eye_vor.duration_s > 0
@@ -127,10 +128,10 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
 
 absl::Status CheckStartFrame(const GazePlan& plan, uint32_t start_frame) {
   if (start_frame < plan.frame_count) return absl::OkStatus();
-  absl::Status status = absl::OutOfRangeError(absl::StrCat(
-      "start_frame must be less than the clip's frame count N = ",
-      plan.frame_count, " (frames 0..", plan.frame_count - 1, "); got ",
-      start_frame));
+  absl::Status status = absl::OutOfRangeError(
+      absl::StrCat("start_frame must be less than the clip's frame count N = ",
+                   plan.frame_count, " (frames 0..", plan.frame_count - 1,
+                   "); got ", start_frame));
   status.SetPayload(kFieldPayloadUrl, absl::Cord(kStartFrameField));
   return status;
 }

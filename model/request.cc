@@ -11,11 +11,10 @@
 namespace headeye {
 namespace {
 
-absl::Status FieldError(const char* field, const char* range,
-                        double got) {
-  absl::Status status = absl::InvalidArgumentError(absl::StrCat(
-      field, " must be a finite number in ", range, "; got ",
-      FormatShortest(got)));
+absl::Status FieldError(const char* field, const char* range, double got) {
+  absl::Status status = absl::InvalidArgumentError(
+      absl::StrCat(field, " must be a finite number in ", range, "; got ",
+                   FormatShortest(got)));
   status.SetPayload(kFieldPayloadUrl, absl::Cord(field));
   return status;
 }
@@ -50,8 +49,8 @@ absl::Status ValidateGazeRequest(const GazeRequest& request) {
   }
   if (request.mode != SynthesisMode::kGazeLocked &&
       request.mode != SynthesisMode::kPaper) {
-    absl::Status status = absl::InvalidArgumentError(
-        "mode must be GAZE_LOCKED or PAPER");
+    absl::Status status =
+        absl::InvalidArgumentError("mode must be GAZE_LOCKED or PAPER");
     status.SetPayload(kFieldPayloadUrl, absl::Cord(kModeField));
     return status;
   }

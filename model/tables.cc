@@ -16,17 +16,41 @@ ModelTables MakeDefaultTables() {
   ModelTables t;
   t.rows = {
       {0.5,
-       {{0.01, 1.04}, {0.01, 4.48}, {-0.02, 11.98}, {0.03, 47.32},
-        {-0.01, 18.84}, {0.04, 4.30}, {-0.02, 15.54}, {0.08, 16.40}}},
+       {{0.01, 1.04},
+        {0.01, 4.48},
+        {-0.02, 11.98},
+        {0.03, 47.32},
+        {-0.01, 18.84},
+        {0.04, 4.30},
+        {-0.02, 15.54},
+        {0.08, 16.40}}},
       {1.0,
-       {{-0.01, 8.54}, {0.05, 4.67}, {-0.05, 18.20}, {0.03, 42.36},
-        {-0.09, 25.21}, {0.11, 8.49}, {0.04, 16.43}, {0.34, 12.18}}},
+       {{-0.01, 8.54},
+        {0.05, 4.67},
+        {-0.05, 18.20},
+        {0.03, 42.36},
+        {-0.09, 25.21},
+        {0.11, 8.49},
+        {0.04, 16.43},
+        {0.34, 12.18}}},
       {1.5,
-       {{0.07, 11.00}, {0.06, 7.81}, {-0.04, 19.31}, {0.20, 23.73},
-        {-0.06, 19.87}, {0.05, 20.06}, {0.13, 13.13}, {0.56, 1.42}}},
+       {{0.07, 11.00},
+        {0.06, 7.81},
+        {-0.04, 19.31},
+        {0.20, 23.73},
+        {-0.06, 19.87},
+        {0.05, 20.06},
+        {0.13, 13.13},
+        {0.56, 1.42}}},
       {2.0,
-       {{0.06, 11.02}, {0.10, 4.88}, {0.01, 20.00}, {0.24, 27.18},
-        {-0.08, 24.12}, {0.04, 19.50}, {0.18, 13.18}, {0.58, 1.56}}},
+       {{0.06, 11.02},
+        {0.10, 4.88},
+        {0.01, 20.00},
+        {0.24, 27.18},
+        {-0.08, 24.12},
+        {0.04, 19.50},
+        {0.18, 13.18},
+        {0.58, 1.56}}},
   };
   // Table 3 (the paper's "b^H_3" is read as b^H_2, see the spec).
   t.eye_saccade_shape = {1.21, 0.07};
@@ -49,7 +73,8 @@ absl::Status CheckShape(const ShapeConstants& shape, const char* field) {
 }  // namespace
 
 const ModelTables& DefaultModelTables() {
-  static const ModelTables* const kTables = new ModelTables(MakeDefaultTables());
+  static const ModelTables* const kTables =
+      new ModelTables(MakeDefaultTables());
   return *kTables;
 }
 
@@ -78,7 +103,8 @@ absl::Status ValidateModelTables(const ModelTables& tables) {
       }
     }
   }
-  if (absl::Status s = CheckShape(tables.eye_saccade_shape, "eye_saccade_shape");
+  if (absl::Status s =
+          CheckShape(tables.eye_saccade_shape, "eye_saccade_shape");
       !s.ok()) {
     return s;
   }

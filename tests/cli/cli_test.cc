@@ -499,14 +499,17 @@ TEST(CliBadInputTest, NonNumericValueNamesFlagAndRange) {
     const char* range;
   };
   for (const Case& c :
-       {Case{{"--angle=abc", "--display-time=2", "--fps=30"}, "--angle",
+       {Case{{"--angle=abc", "--display-time=2", "--fps=30"},
+             "--angle",
              "[-90, 90]"},
-        Case{{"--angle=10", "--display-time=2s", "--fps=30"}, "--display-time",
+        Case{{"--angle=10", "--display-time=2s", "--fps=30"},
+             "--display-time",
              "(0, 60]"},
-        Case{{"--angle=10", "--display-time=2", "--fps="}, "--fps",
-             "(0, 1000]"},
+        Case{
+            {"--angle=10", "--display-time=2", "--fps="}, "--fps", "(0, 1000]"},
         Case{{"--angle=10", "--display-time=2", "--fps=30", "--start-frame=-1"},
-             "--start-frame", "[0, N)"}}) {
+             "--start-frame",
+             "[0, N)"}}) {
     std::vector<std::string> args = {"synth", "--local"};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const SubprocessResult run = RunHeadeye(args);

@@ -48,8 +48,8 @@ inline ::testing::AssertionResult FramesNear(const Frame& actual,
       actual.head_phase != expected.head_phase) {
     return ::testing::AssertionFailure()
            << at << ": phases " << EyePhaseName(actual.eye_phase) << "/"
-           << HeadPhaseName(actual.head_phase) << " != "
-           << EyePhaseName(expected.eye_phase) << "/"
+           << HeadPhaseName(actual.head_phase)
+           << " != " << EyePhaseName(expected.eye_phase) << "/"
            << HeadPhaseName(expected.head_phase);
   }
   for (auto r : {Near(actual.time_s, expected.time_s, 1e-12, at + " time_s"),

@@ -45,7 +45,8 @@ Frame EvaluateFrame(const GazePlan& plan, uint32_t index);
 
 // Frames [first, first + out.size()) into `out`. Precondition:
 // first + out.size() <= plan.frame_count.
-void EvaluateFrames(const GazePlan& plan, uint32_t first, absl::Span<Frame> out);
+void EvaluateFrames(const GazePlan& plan, uint32_t first,
+                    absl::Span<Frame> out);
 
 }  // namespace headeye
 

@@ -27,9 +27,9 @@ std::string_view SynthesisModeName(SynthesisMode mode);
 
 // Inclusive and exclusive bounds of the request's fields. Every bound is part
 // of the wire contract (api-contract.md, Errors).
-inline constexpr double kMaxAbsAngleDeg = 90.0;       // angle in [-90, 90].
-inline constexpr double kMaxDisplayTimeS = 60.0;      // display time in (0, 60].
-inline constexpr double kMaxFps = 1000.0;             // fps in (0, 1000].
+inline constexpr double kMaxAbsAngleDeg = 90.0;   // angle in [-90, 90].
+inline constexpr double kMaxDisplayTimeS = 60.0;  // display time in (0, 60].
+inline constexpr double kMaxFps = 1000.0;         // fps in (0, 1000].
 
 struct GazeRequest {
   // Target yaw, degrees, in [-90, 90]; positive and negative are mirror

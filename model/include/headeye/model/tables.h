@@ -32,14 +32,14 @@ struct LinearFit {
 // LinearFit) and for the values evaluated at one (A, T) (as double).
 template <typename T>
 struct ParameterSet {
-  T eye_latency;            // T^E_1, frames.
-  T eye_saccade_duration;   // T^E_2, frames.
-  T eye_vor_duration;       // T^E_3, frames.
-  T eye_saccade_angle;      // theta^E_2, degrees.
-  T eye_vor_angle;          // theta^E_3, degrees (how far the eye turns back).
-  T head_latency;           // T^H_1, frames.
-  T head_movement_duration; // T^H_2, frames.
-  T head_movement_angle;    // theta^H_2, degrees.
+  T eye_latency;             // T^E_1, frames.
+  T eye_saccade_duration;    // T^E_2, frames.
+  T eye_vor_duration;        // T^E_3, frames.
+  T eye_saccade_angle;       // theta^E_2, degrees.
+  T eye_vor_angle;           // theta^E_3, degrees (how far the eye turns back).
+  T head_latency;            // T^H_1, frames.
+  T head_movement_duration;  // T^H_2, frames.
+  T head_movement_angle;     // theta^H_2, degrees.
 };
 
 // The members of ParameterSet in declaration order, with their names, so code
@@ -48,15 +48,24 @@ struct ParameterSet {
 inline constexpr int kParameterCount = 8;
 template <typename T>
 inline constexpr T ParameterSet<T>::*kParameterMembers[kParameterCount] = {
-    &ParameterSet<T>::eye_latency,          &ParameterSet<T>::eye_saccade_duration,
-    &ParameterSet<T>::eye_vor_duration,     &ParameterSet<T>::eye_saccade_angle,
-    &ParameterSet<T>::eye_vor_angle,        &ParameterSet<T>::head_latency,
-    &ParameterSet<T>::head_movement_duration, &ParameterSet<T>::head_movement_angle,
+    &ParameterSet<T>::eye_latency,
+    &ParameterSet<T>::eye_saccade_duration,
+    &ParameterSet<T>::eye_vor_duration,
+    &ParameterSet<T>::eye_saccade_angle,
+    &ParameterSet<T>::eye_vor_angle,
+    &ParameterSet<T>::head_latency,
+    &ParameterSet<T>::head_movement_duration,
+    &ParameterSet<T>::head_movement_angle,
 };
 inline constexpr const char* kParameterNames[kParameterCount] = {
-    "eye_latency",  "eye_saccade_duration",   "eye_vor_duration",
-    "eye_saccade_angle", "eye_vor_angle",     "head_latency",
-    "head_movement_duration", "head_movement_angle",
+    "eye_latency",
+    "eye_saccade_duration",
+    "eye_vor_duration",
+    "eye_saccade_angle",
+    "eye_vor_angle",
+    "head_latency",
+    "head_movement_duration",
+    "head_movement_angle",
 };
 
 // Tables 1 and 2: one row per measured display time.
