@@ -18,7 +18,9 @@
 namespace headeye {
 namespace {
 
+using ::headeye::testing::HandG;
 using ::headeye::testing::kLockDeg;
+using ::headeye::testing::kPi;
 using ::headeye::testing::MatchesReference;
 using ::headeye::testing::Near;
 using ::headeye::testing::PlanOf;
@@ -26,12 +28,6 @@ using ::headeye::testing::Request;
 namespace ref = ::headeye::testing::reference;
 
 constexpr SynthesisMode kLocked = SynthesisMode::kGazeLocked;
-constexpr double kPi = 3.14159265358979323846;
-
-// g(u; a, b) = e^(a (u - 1)) sin(pi u / 2)^b (model-spec D4), by hand.
-double HandG(double u, double a, double b) {
-  return std::exp(a * (u - 1.0)) * std::pow(std::sin(kPi * u / 2.0), b);
-}
 
 // Figure 9 (X = 55, T = 2.0; parameters as in paper_values_test.cc):
 //   r = theta^H_2 / (theta^E_2 - theta^E_3 + theta^H_2)

@@ -6,6 +6,7 @@
 #ifndef HEADEYE_TESTS_MODEL_MODEL_TEST_UTIL_H_
 #define HEADEYE_TESTS_MODEL_MODEL_TEST_UTIL_H_
 
+#include <cmath>
 #include <string>
 
 #include "gtest/gtest.h"
@@ -16,6 +17,15 @@
 #include "tests/support/tolerance.h"
 
 namespace headeye::testing {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+// Equation (4) normalised (model-spec D4), written out for the value tests
+// on purpose rather than taken from the library's Shape():
+// g(u; a, b) = e^(a (u - 1)) * sin(pi u / 2)^b.
+inline double HandG(double u, double a, double b) {
+  return std::exp(a * (u - 1.0)) * std::pow(std::sin(kPi * u / 2.0), b);
+}
 
 inline GazeRequest Request(double angle_deg, double display_time_s, double fps,
                            SynthesisMode mode) {

@@ -20,7 +20,9 @@
 namespace headeye {
 namespace {
 
+using ::headeye::testing::HandG;
 using ::headeye::testing::kLockDeg;
+using ::headeye::testing::kPi;
 using ::headeye::testing::MatchesReference;
 using ::headeye::testing::Near;
 using ::headeye::testing::PlanOf;
@@ -28,14 +30,6 @@ using ::headeye::testing::Request;
 namespace ref = ::headeye::testing::reference;
 
 constexpr SynthesisMode kPaper = SynthesisMode::kPaper;
-constexpr double kPi = 3.14159265358979323846;
-
-// Equation (4) normalised (model-spec D4), written out here on purpose
-// rather than taken from the library's Shape():
-// g(u; a, b) = e^(a (u - 1)) * sin(pi u / 2)^b.
-double HandG(double u, double a, double b) {
-  return std::exp(a * (u - 1.0)) * std::pow(std::sin(kPi * u / 2.0), b);
-}
 
 // --- Figure 9: X = 55 degrees, T = 2.0 s -----------------------------------
 //

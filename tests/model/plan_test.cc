@@ -22,11 +22,11 @@ namespace headeye {
 namespace {
 
 using ::headeye::testing::Describe;
+using ::headeye::testing::kPi;
 using ::headeye::testing::PlanOf;
 using ::headeye::testing::Request;
 namespace ref = ::headeye::testing::reference;
 
-constexpr double kPi = 3.14159265358979323846;
 const SynthesisMode kModes[] = {SynthesisMode::kGazeLocked,
                                 SynthesisMode::kPaper};
 
