@@ -122,8 +122,9 @@ make_base_image() {
   local mirror security proxy rootfs arch include=()
   mirror=$(apt_uri debian)
   security=$(apt_uri debian-security)
-  mirror=${mirror:-http://deb.debian.org/debian}
-  security=${security:-http://deb.debian.org/debian-security}
+  # The machine's own apt sources are the only archive used: no host is
+  # assumed here.
+  [ -n "$mirror" ] || fail "no Debian archive URI found in /etc/apt/sources.list*; debootstrap needs one"
   proxy=$(apt-config dump 2>/dev/null | sed -n 's/^Acquire::http::Proxy "\(.*\)";$/\1/p' | head -n1)
   [ -n "$proxy" ] && export http_proxy=$proxy
   [[ $mirror == https://* ]] && include=(--include=ca-certificates)
@@ -143,6 +144,9 @@ URIs: $mirror
 Suites: bookworm bookworm-updates
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
+EOF
+  if [ -n "$security" ]; then
+    cat >>"$rootfs/etc/apt/sources.list.d/debian.sources" <<EOF
 
 Types: deb
 URIs: $security
@@ -150,6 +154,7 @@ Suites: bookworm-security
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 EOF
+  fi
   if [ -n "$proxy" ]; then
     printf 'Acquire::http::Proxy "%s";\n' "$proxy" >"$rootfs/etc/apt/apt.conf.d/01proxy"
   fi
