@@ -53,22 +53,12 @@ std::string FirstDifference(const std::string& a, const std::string& b) {
          std::to_string(lb.size());
 }
 
-class CliRemoteTest : public ::testing::Test {
+class CliRemoteTest : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess;
-    ASSERT_TRUE(server_->Start());
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
   std::vector<std::string> Remote(const std::string& command) const {
     return {command, "--target", server_->target()};
   }
-  static ServerProcess* server_;
 };
-ServerProcess* CliRemoteTest::server_ = nullptr;
 
 TEST_F(CliRemoteTest, SynthPrintsTheSameBytesAsLocal) {
   const std::vector<std::vector<std::string>> requests = {

@@ -38,16 +38,8 @@ GazeRequest ModelRequest(const v1::GazeRequest& proto) {
 
 // One server for the suite: the calls here do not depend on each other or
 // on the log.
-class ServiceTest : public ::testing::Test {
+class ServiceTest : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess;
-    ASSERT_TRUE(server_->Start());
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
   void SetUp() override {
     ASSERT_NE(server_, nullptr);
     stub_ = server_->NewStub();
@@ -78,10 +70,8 @@ class ServiceTest : public ::testing::Test {
     EXPECT_EQ(good.frames.size(), 121u);
   }
 
-  static ServerProcess* server_;
   std::unique_ptr<v1::HeadEyeService::Stub> stub_;
 };
-ServerProcess* ServiceTest::server_ = nullptr;
 
 TEST_F(ServiceTest, FramesEqualTheModelInBothModes) {
   for (v1::SynthesisMode mode :

@@ -126,6 +126,22 @@ inline std::chrono::system_clock::time_point In(std::chrono::milliseconds d) {
   return std::chrono::system_clock::now() + d;
 }
 
+// A suite that shares one real server across its tests (the calls do not
+// depend on each other or on the log): started once before the suite's
+// first test, stopped after its last.
+class SharedServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess;
+    ASSERT_TRUE(server_->Start());
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  inline static ServerProcess* server_ = nullptr;
+};
+
 // The frames of one call and how it ended.
 struct StreamResult {
   std::vector<v1::HeadEyeFrame> frames;
