@@ -65,22 +65,16 @@ __attribute__((always_inline)) inline void EvaluateNatural(const GazePlan& plan,
                                        : HeadPhase::kHold;
 }
 
-// The body of EvaluateAt and EvaluateFrame, inlined into both so that a
-// frame costs one call (the benchmark's floor is this math as a bare loop).
-// Each part is located once; its comparisons give both its value and the
-// phase.
-__attribute__((always_inline)) inline void Evaluate(const GazePlan& plan,
-                                                    double t, Frame* f) {
-  f->time_s = t;
-  if (plan.request.mode == SynthesisMode::kNatural) {
-    EvaluateNatural(plan, t, f);
-    return;
-  }
+// PAPER and GAZE_LOCKED at time t. Each part is located once; its
+// comparisons give both its value and the phase.
+template <SynthesisMode kMode>
+__attribute__((always_inline)) inline void EvaluateShapes(const GazePlan& plan,
+                                                          double t, Frame* f) {
   const Located head_part = Locate(plan.head_movement, t);
   const Located saccade = Locate(plan.eye_saccade, t);
   const double head = plan.head_movement.amplitude_deg * head_part.progress;
   double eye;
-  if (plan.request.mode == SynthesisMode::kPaper) {
+  if constexpr (kMode == SynthesisMode::kPaper) {
     // E = s (theta^E_2 P_saccade - theta^E_3 P_vor); the VOR amplitude is
     // stored as -s theta^E_3, and multiplying by s = +-1 is exact.
     const Located vor = Locate(plan.eye_vor, t);
@@ -109,6 +103,53 @@ __attribute__((always_inline)) inline void Evaluate(const GazePlan& plan,
   f->head_phase = head_part.where == 0   ? HeadPhase::kLatency
                   : head_part.where == 1 ? HeadPhase::kMovement
                                          : HeadPhase::kHold;
+}
+
+// One mode's frame at time t: the same arithmetic whether the mode is known
+// at compile time (EvaluateFrames' loops) or chosen at run time (Evaluate),
+// so both give the same bits.
+template <SynthesisMode kMode>
+__attribute__((always_inline)) inline void EvaluateMode(const GazePlan& plan,
+                                                        double t, Frame* f) {
+  f->time_s = t;
+  if constexpr (kMode == SynthesisMode::kNatural) {
+    EvaluateNatural(plan, t, f);
+  } else {
+    EvaluateShapes<kMode>(plan, t, f);
+  }
+}
+
+// The body of EvaluateAt and EvaluateFrame, inlined into both so that a
+// frame costs one call.
+__attribute__((always_inline)) inline void Evaluate(const GazePlan& plan,
+                                                    double t, Frame* f) {
+  switch (plan.request.mode) {
+    case SynthesisMode::kNatural:
+      return EvaluateMode<SynthesisMode::kNatural>(plan, t, f);
+    case SynthesisMode::kPaper:
+      return EvaluateMode<SynthesisMode::kPaper>(plan, t, f);
+    case SynthesisMode::kGazeLocked:
+      break;
+  }
+  EvaluateMode<SynthesisMode::kGazeLocked>(plan, t, f);
+}
+
+// Frames [first, first + count) of one mode into out. The mode is chosen
+// once per call rather than per frame, and `out` is declared not to alias
+// the plan, so the plan's numbers stay in registers across the loop instead
+// of being reloaded after every frame's stores (what makes a batch cheaper
+// per frame than EvaluateFrame, which pays a call and those reloads).
+template <SynthesisMode kMode>
+void EvaluateRange(const GazePlan& plan, uint32_t first, size_t count,
+                   Frame* __restrict out) {
+  const double fps = plan.request.fps;
+  for (size_t k = 0; k < count; ++k) {
+    const uint32_t index = first + static_cast<uint32_t>(k);
+    Frame& f = out[k];
+    f = Frame();
+    f.index = index;
+    EvaluateMode<kMode>(plan, static_cast<double>(index) / fps, &f);
+  }
 }
 
 }  // namespace
@@ -159,9 +200,18 @@ Frame EvaluateFrame(const GazePlan& plan, uint32_t index) {
 
 void EvaluateFrames(const GazePlan& plan, uint32_t first,
                     absl::Span<Frame> out) {
-  for (size_t k = 0; k < out.size(); ++k) {
-    out[k] = EvaluateFrame(plan, first + static_cast<uint32_t>(k));
+  switch (plan.request.mode) {
+    case SynthesisMode::kNatural:
+      return EvaluateRange<SynthesisMode::kNatural>(plan, first, out.size(),
+                                                    out.data());
+    case SynthesisMode::kPaper:
+      return EvaluateRange<SynthesisMode::kPaper>(plan, first, out.size(),
+                                                  out.data());
+    case SynthesisMode::kGazeLocked:
+      break;
   }
+  EvaluateRange<SynthesisMode::kGazeLocked>(plan, first, out.size(),
+                                            out.data());
 }
 
 }  // namespace headeye

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/types/span.h"
 #include "benchmark/benchmark.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
@@ -50,32 +51,53 @@ GazePlan PlanFor(const BenchRequest& r, SynthesisMode mode) {
   return *MakeGazePlan(request);
 }
 
-// What both loops fold every frame into, so that no frame's work can be
+// What every loop folds each frame into, so that no frame's work can be
 // dropped by the optimiser; DoNotOptimize'd once per clip.
 struct Checksum {
   double angles = 0.0;
   uint32_t phases = 0;
-  void Add(double head, double eye, double gaze, int eye_phase,
-           int head_phase) {
-    angles += head + eye + gaze;
-    phases += static_cast<uint32_t>(eye_phase * 4 + head_phase);
+  void Add(const Frame& f) {
+    angles += f.head_yaw_deg + f.eye_yaw_deg + f.gaze_yaw_deg;
+    phases += static_cast<uint32_t>(static_cast<int>(f.eye_phase) * 4 +
+                                    static_cast<int>(f.head_phase));
   }
 };
 
+// A whole clip's frames, written by the loop under test and then read back
+// into a checksum: every loop, library or floor, produces the same Frames
+// (all their fields) in memory, so none is timed for less output than
+// another.
+Checksum SumOf(const std::vector<Frame>& frames) {
+  Checksum sum;
+  for (const Frame& f : frames) sum.Add(f);
+  return sum;
+}
+
 // --- The library -------------------------------------------------------------
 
+// The clip through EvaluateFrames, as a server or exporter fills a chunk.
 void BM_Library(benchmark::State& state, const BenchRequest& r,
                 SynthesisMode mode) {
   const GazePlan plan = PlanFor(r, mode);
   const uint32_t n = plan.frame_count;
+  std::vector<Frame> frames(n);
   for (auto _ : state) {
-    Checksum sum;
-    for (uint32_t i = 0; i < n; ++i) {
-      const Frame f = EvaluateFrame(plan, i);
-      sum.Add(f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg,
-              static_cast<int>(f.eye_phase), static_cast<int>(f.head_phase));
-    }
-    benchmark::DoNotOptimize(sum);
+    EvaluateFrames(plan, 0, absl::MakeSpan(frames));
+    benchmark::DoNotOptimize(SumOf(frames));
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
+  state.counters["frames_per_clip"] = n;
+}
+
+// The clip one EvaluateFrame call a frame, as a per-frame stream pulls it.
+void BM_LibraryPerFrame(benchmark::State& state, const BenchRequest& r,
+                        SynthesisMode mode) {
+  const GazePlan plan = PlanFor(r, mode);
+  const uint32_t n = plan.frame_count;
+  std::vector<Frame> frames(n);
+  for (auto _ : state) {
+    for (uint32_t i = 0; i < n; ++i) frames[i] = EvaluateFrame(plan, i);
+    benchmark::DoNotOptimize(SumOf(frames));
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
   state.counters["frames_per_clip"] = n;
@@ -128,10 +150,7 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // PAPER: E = sac + vor; GAZE_LOCKED: E = clamp(G* - H, -OMR, OMR).
 // always_inline so the floor really is one loop body.
 __attribute__((always_inline)) inline void BareFrame(const Constants& c,
-                                                     uint32_t i, double* head,
-                                                     double* eye, double* gaze,
-                                                     int* eye_phase,
-                                                     int* head_phase) {
+                                                     uint32_t i, Frame* f) {
   const double t = static_cast<double>(i) / c.fps;
   double ph = 0.0;
   if (t >= c.head_end) {
@@ -164,11 +183,19 @@ __attribute__((always_inline)) inline void BareFrame(const Constants& c,
   } else {
     e = std::min(std::max(c.sac_amp * ps - h, -c.omr), c.omr);
   }
-  *head = h;
-  *eye = e;
-  *gaze = h + e;
-  *eye_phase = t < c.sac_start ? 0 : t < c.sac_end ? 1 : t < c.vor_end ? 2 : 3;
-  *head_phase = t < c.head_start ? 0 : t < c.head_end ? 1 : 2;
+  *f = Frame();
+  f->index = i;
+  f->time_s = t;
+  f->head_yaw_deg = h;
+  f->eye_yaw_deg = e;
+  f->gaze_yaw_deg = h + e;
+  f->eye_phase = static_cast<EyePhase>(t < c.sac_start ? 0
+                                       : t < c.sac_end ? 1
+                                       : t < c.vor_end ? 2
+                                                       : 3);
+  f->head_phase = static_cast<HeadPhase>(t < c.head_start ? 0
+                                         : t < c.head_end ? 1
+                                                          : 2);
 }
 
 // NATURAL's numbers as plain locals (docs/model.md, "NATURAL").
@@ -216,8 +243,7 @@ __attribute__((always_inline)) inline double BareMj(double u) {
 // mj), R = (rA - H) + (A - G*), w = w0 R / (R + R0) (only near the limit),
 // E = soft limit of G* - H; phases from the plan's times.
 __attribute__((always_inline)) inline void BareNaturalFrame(
-    const NaturalConstants& c, uint32_t i, double* head, double* eye,
-    double* gaze, int* eye_phase, int* head_phase) {
+    const NaturalConstants& c, uint32_t i, Frame* f) {
   const double t = static_cast<double>(i) / c.fps;
   double h;
   int hp;
@@ -263,11 +289,17 @@ __attribute__((always_inline)) inline void BareNaturalFrame(
       e = std::copysign(ax - d * d / (4.0 * w), x);
     }
   }
-  *head = c.sign * h + 0.0;
-  *eye = c.sign * e + 0.0;
-  *gaze = *head + *eye + 0.0;
-  *eye_phase = t < c.g_start ? 0 : t < c.land_s ? 1 : t < c.vor_end_s ? 2 : 3;
-  *head_phase = hp;
+  *f = Frame();
+  f->index = i;
+  f->time_s = t;
+  f->head_yaw_deg = c.sign * h + 0.0;
+  f->eye_yaw_deg = c.sign * e + 0.0;
+  f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
+  f->eye_phase = static_cast<EyePhase>(t < c.g_start     ? 0
+                                       : t < c.land_s    ? 1
+                                       : t < c.vor_end_s ? 2
+                                                         : 3);
+  f->head_phase = static_cast<HeadPhase>(hp);
 }
 
 // The floor must compute what the library does: checked once per run.
@@ -276,19 +308,23 @@ bool BareLoopMatchesLibrary(const GazePlan& plan, std::string* why) {
   const NaturalConstants nc = NaturalConstantsOf(plan);
   const bool natural = plan.request.mode == SynthesisMode::kNatural;
   for (uint32_t i = 0; i < c.n; ++i) {
-    double head, eye, gaze;
-    int eye_phase, head_phase;
+    Frame bare;
     if (natural) {
-      BareNaturalFrame(nc, i, &head, &eye, &gaze, &eye_phase, &head_phase);
+      BareNaturalFrame(nc, i, &bare);
     } else {
-      BareFrame(c, i, &head, &eye, &gaze, &eye_phase, &head_phase);
+      BareFrame(c, i, &bare);
     }
     const Frame f = EvaluateFrame(plan, i);
-    if (std::fabs(head - f.head_yaw_deg) > 1e-12 ||
-        std::fabs(eye - f.eye_yaw_deg) > 1e-12 ||
-        std::fabs(gaze - f.gaze_yaw_deg) > 1e-12 ||
-        eye_phase != static_cast<int>(f.eye_phase) ||
-        head_phase != static_cast<int>(f.head_phase)) {
+    if (std::fabs(bare.head_yaw_deg - f.head_yaw_deg) > 1e-12 ||
+        std::fabs(bare.eye_yaw_deg - f.eye_yaw_deg) > 1e-12 ||
+        std::fabs(bare.gaze_yaw_deg - f.gaze_yaw_deg) > 1e-12 ||
+        bare.eye_phase != f.eye_phase || bare.head_phase != f.head_phase ||
+        bare.index != f.index || bare.time_s != f.time_s ||
+        bare.head_pitch_deg != f.head_pitch_deg ||
+        bare.eye_pitch_deg != f.eye_pitch_deg ||
+        bare.gaze_pitch_deg != f.gaze_pitch_deg ||
+        bare.eyelid_closure != f.eyelid_closure ||
+        bare.target_index != f.target_index) {
       *why = "bare loop differs from the library at frame " + std::to_string(i);
       return false;
     }
@@ -305,15 +341,10 @@ void BM_BareLoop(benchmark::State& state, const BenchRequest& r,
     return;
   }
   const Constants c = ConstantsOf(plan);
+  std::vector<Frame> frames(c.n);
   for (auto _ : state) {
-    Checksum sum;
-    for (uint32_t i = 0; i < c.n; ++i) {
-      double head, eye, gaze;
-      int eye_phase, head_phase;
-      BareFrame(c, i, &head, &eye, &gaze, &eye_phase, &head_phase);
-      sum.Add(head, eye, gaze, eye_phase, head_phase);
-    }
-    benchmark::DoNotOptimize(sum);
+    for (uint32_t i = 0; i < c.n; ++i) BareFrame(c, i, &frames[i]);
+    benchmark::DoNotOptimize(SumOf(frames));
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * c.n);
   state.counters["frames_per_clip"] = c.n;
@@ -329,15 +360,10 @@ void BM_BareNaturalLoop(benchmark::State& state, const BenchRequest& r) {
     return;
   }
   const NaturalConstants c = NaturalConstantsOf(plan);
+  std::vector<Frame> frames(c.n);
   for (auto _ : state) {
-    Checksum sum;
-    for (uint32_t i = 0; i < c.n; ++i) {
-      double head, eye, gaze;
-      int eye_phase, head_phase;
-      BareNaturalFrame(c, i, &head, &eye, &gaze, &eye_phase, &head_phase);
-      sum.Add(head, eye, gaze, eye_phase, head_phase);
-    }
-    benchmark::DoNotOptimize(sum);
+    for (uint32_t i = 0; i < c.n; ++i) BareNaturalFrame(c, i, &frames[i]);
+    benchmark::DoNotOptimize(SumOf(frames));
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * c.n);
   state.counters["frames_per_clip"] = c.n;
@@ -366,6 +392,9 @@ const int kRegistered = [] {
       benchmark::RegisterBenchmark(
           ("Library/" + m + "/" + r.name).c_str(),
           [r, mode](benchmark::State& s) { BM_Library(s, r, mode); });
+      benchmark::RegisterBenchmark(
+          ("LibraryPerFrame/" + m + "/" + r.name).c_str(),
+          [r, mode](benchmark::State& s) { BM_LibraryPerFrame(s, r, mode); });
       if (mode == SynthesisMode::kNatural) {
         benchmark::RegisterBenchmark(
             ("BareLoop/" + m + "/" + r.name).c_str(),

@@ -14,6 +14,7 @@
 // platform a mismatch here means "recompute the constants there", which the
 // failure message makes easy by printing the digest it got.
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/types/span.h"
 #include "gtest/gtest.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
@@ -115,7 +117,11 @@ struct Digests {
   uint64_t frame_count;
 };
 
-Digests DigestOf(SynthesisMode mode) {
+// Frames one EvaluateFrame call each, or (batched) through EvaluateFrames
+// in chunks of an odd size, so chunk edges fall everywhere in the clip.
+Digests DigestOf(SynthesisMode mode, bool batched) {
+  constexpr uint32_t kChunk = 97;
+  std::vector<Frame> chunk(kChunk);
   Fnv1a64 plans, frames;
   uint64_t count = 0;
   for (double x : GoldenAngles()) {
@@ -123,8 +129,15 @@ Digests DigestOf(SynthesisMode mode) {
       for (double fps : kGoldenFps) {
         const GazePlan plan = PlanOf(Request(x, t, fps, mode));
         AddPlan(plan, &plans);
-        for (uint32_t i = 0; i < plan.frame_count; ++i) {
+        for (uint32_t i = 0; i < plan.frame_count && !batched; ++i) {
           AddFrame(EvaluateFrame(plan, i), &frames);
+        }
+        for (uint32_t first = 0; first < plan.frame_count && batched;
+             first += kChunk) {
+          const absl::Span<Frame> span(
+              chunk.data(), std::min(kChunk, plan.frame_count - first));
+          EvaluateFrames(plan, first, span);
+          for (const Frame& f : span) AddFrame(f, &frames);
         }
         count += plan.frame_count;
       }
@@ -139,13 +152,26 @@ std::string Hex(uint64_t v) {
   return buffer;
 }
 
+// Frame by frame and batched: both must give the frames of the digest.
 void ExpectDigests(SynthesisMode mode, const Digests& expected) {
-  const Digests got = DigestOf(mode);
-  EXPECT_EQ(got.frame_count, expected.frame_count);
-  EXPECT_EQ(Hex(got.plans), Hex(expected.plans))
-      << SynthesisModeName(mode) << " plans changed";
-  EXPECT_EQ(Hex(got.frames), Hex(expected.frames))
-      << SynthesisModeName(mode) << " frames changed";
+  for (bool batched : {false, true}) {
+    SCOPED_TRACE(batched ? "EvaluateFrames" : "EvaluateFrame");
+    const Digests got = DigestOf(mode, batched);
+    EXPECT_EQ(got.frame_count, expected.frame_count);
+    EXPECT_EQ(Hex(got.plans), Hex(expected.plans))
+        << SynthesisModeName(mode) << " plans changed";
+    EXPECT_EQ(Hex(got.frames), Hex(expected.frames))
+        << SynthesisModeName(mode) << " frames changed";
+  }
+}
+
+// NATURAL has no digest from before it existed; batched evaluation must
+// still give exactly the frames EvaluateFrame gives.
+TEST(GoldenDigestTest, NaturalBatchedEqualsFrameByFrame) {
+  const Digests one = DigestOf(SynthesisMode::kNatural, false);
+  const Digests batched = DigestOf(SynthesisMode::kNatural, true);
+  EXPECT_EQ(one.frame_count, batched.frame_count);
+  EXPECT_EQ(Hex(one.frames), Hex(batched.frames));
 }
 
 TEST(GoldenDigestTest, PaperUnchanged) {
