@@ -56,8 +56,11 @@ Frame EvaluateAt(const GazePlan& plan, double time_s);
 // CheckStartFrame for input from outside). Pure and O(1).
 Frame EvaluateFrame(const GazePlan& plan, uint32_t index);
 
-// Frames [first, first + out.size()) into `out`. Precondition:
-// first + out.size() <= plan.frame_count.
+// Frames [first, first + out.size()) into `out`, each the same bits as
+// EvaluateFrame's. The way to fill a buffer or a chunk: the mode is chosen
+// once per call, not per frame, which makes a frame about a third cheaper
+// than a loop of EvaluateFrame calls (docs/performance.md). `out` must not
+// overlap `plan`. Precondition: first + out.size() <= plan.frame_count.
 void EvaluateFrames(const GazePlan& plan, uint32_t first,
                     absl::Span<Frame> out);
 
