@@ -48,11 +48,6 @@ class LocalClient final : public Client {
 
 }  // namespace
 
-absl::Status Client::SynthesizeScript(const GazeScript&, uint32_t,
-                                      const FrameSink&) {
-  return absl::UnimplementedError("this client does not serve gaze scripts");
-}
-
 std::unique_ptr<Client> MakeLocalClient(const ModelTables& tables) {
   return std::make_unique<LocalClient>(tables);
 }

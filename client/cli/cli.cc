@@ -31,7 +31,6 @@
 namespace headeye::cli {
 namespace {
 
-
 // A validation error from the model or the server, re-worded to lead with
 // the CLI flag for its field.
 absl::Status WithFlag(const absl::Status& status) {
@@ -141,6 +140,10 @@ class OwningLocalClient final : public Client {
   }
   absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
     return local_->Plan(request);
+  }
+  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
+                                const client::FrameSink& sink) override {
+    return local_->SynthesizeScript(script, start_frame, sink);
   }
 
  private:

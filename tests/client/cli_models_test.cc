@@ -81,6 +81,25 @@ TEST_F(CliModelsTest, LocalFileAndServedNameGiveTheSameBytes) {
   }
 }
 
+// Scripts run on the model too: locally from the file, remotely by name,
+// the same bytes, and not the paper's.
+TEST_F(CliModelsTest, ScriptsRunOnTheModelLocallyAndRemotely) {
+  const std::string script = dir_->File("script.json");
+  ASSERT_TRUE(WriteFile(script, R"({"fps": 60, "targets": [
+      {"onset_s": 0, "yaw_deg": 40, "pitch_deg": 10, "display_time_s": 1.5},
+      {"onset_s": 1.2, "yaw_deg": -20}]})"));
+  SubprocessResult local =
+      RunHeadeye({"script", script, "--local", "--model=" + *path_});
+  ASSERT_TRUE(local.ok()) << local.Describe();
+  SubprocessResult remote = RunHeadeye(
+      {"script", script, "--target=" + server_->target(), "--model=slow"});
+  ASSERT_TRUE(remote.ok()) << remote.Describe();
+  EXPECT_EQ(local.stdout_text, remote.stdout_text);
+  SubprocessResult paper = RunHeadeye({"script", script, "--local"});
+  ASSERT_TRUE(paper.ok()) << paper.Describe();
+  EXPECT_NE(local.stdout_text, paper.stdout_text);
+}
+
 TEST_F(CliModelsTest, UnknownServedModelIsNotFoundNamingIt) {
   SubprocessResult run =
       RunHeadeye(Synth({"--target=" + server_->target(), "--model=studio"}));

@@ -575,6 +575,11 @@ class CountingBackend : public client::Client {
     ++*calls_;
     return inner_->Plan(request);
   }
+  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
+                                const client::FrameSink& sink) override {
+    ++*calls_;
+    return inner_->SynthesizeScript(script, start_frame, sink);
+  }
 
  private:
   std::unique_ptr<client::Client> inner_;

@@ -638,6 +638,10 @@ class BreakingBackend : public client::Client {
     ++plans;
     return local_->Plan(request);
   }
+  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
+                                const client::FrameSink& sink) override {
+    return local_->SynthesizeScript(script, start_frame, sink);
+  }
   int plans = 0;
 
  private:

@@ -55,12 +55,12 @@ class Client {
   // Errors: INVALID_ARGUMENT naming the field path (e.g.
   // "targets[3].pitch_deg", "start.eye_yaw_deg", "end_time_s", "fps"),
   // OUT_OF_RANGE naming N for start_frame >= N, and for a remote client the
-  // call's gRPC status. The script runs on the client's model (the built-in
-  // tables for a remote client's server). Clients that serve no scripts (test
-  // doubles written before scripts existed) keep the default, UNIMPLEMENTED.
+  // call's gRPC status. The script runs on the client's model (a local
+  // client's tables; for a remote client, RemoteOptions::model on the
+  // server).
   virtual absl::Status SynthesizeScript(const GazeScript& script,
                                         uint32_t start_frame,
-                                        const FrameSink& sink);
+                                        const FrameSink& sink) = 0;
 };
 
 // The model in this process with `tables` (the paper's by default), which
