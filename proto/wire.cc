@@ -122,18 +122,31 @@ inline char* PutUint(int field, uint64_t value, char* p) {
   return PutVarint(value, PutTag(field, kWireVarint, p));
 }
 
+// A fixed64 is the value's 8 bytes little-endian, which on a little-endian
+// machine is its memory: one 8-byte copy.
+inline void PutFixed64(uint64_t bits, char* p) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(p, &bits, sizeof bits);
+#else
+  for (int i = 0; i < 8; ++i) p[i] = static_cast<char>(bits >> (8 * i));
+#endif
+}
+
+// Written whether or not it is sent, and then kept only if its bits are
+// not all zero (proto3 leaves out a default): no branch on the value, whose
+// zeros (pitch in a yaw-only script, the lid between blinks) come and go
+// unpredictably. The caller's buffer has room for all 9 bytes.
 inline char* PutDouble(int field, double value, char* p) {
   uint64_t bits;
   std::memcpy(&bits, &value, sizeof bits);
-  if (bits == 0) return p;
-  p = PutTag(field, kWireFixed64, p);
-  for (int i = 0; i < 8; ++i) *p++ = static_cast<char>(bits >> (8 * i));
-  return p;
+  *p = static_cast<char>((field << 3) | kWireFixed64);
+  PutFixed64(bits, p + 1);
+  return p + (bits != 0 ? 9 : 0);
 }
 
-// A HeadEyeFrame's fields into `p` (at most kMaxFrameBytes); returns the
+// A HeadEyeFrame's fields into `p` (room for kMaxFrameBytes); returns the
 // end.
-char* PutFrame(const Frame& f, char* p) {
+inline char* PutFrame(const Frame& f, char* p) {
   p = PutUint(1, f.index, p);
   p = PutDouble(2, f.time_s, p);
   p = PutDouble(3, f.head_yaw_deg, p);
@@ -151,16 +164,19 @@ char* PutFrame(const Frame& f, char* p) {
 
 // 3 varints of at most 5 bytes and 2 of 1 with their tags, 8 doubles of 9.
 constexpr size_t kMaxFrameBytes = 3 * 6 + 2 * 2 + 8 * 9;
+// Each frame in a chunk: its tag, a one-byte length (a frame is < 128
+// bytes), its fields.
+static_assert(kMaxFrameBytes < 128);
+constexpr size_t kMaxChunkEntryBytes = 2 + kMaxFrameBytes;
 
 }  // namespace
 
-void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out) {
-  size_t at = out->size();
-  // Each frame: tag, a one-byte length (a frame is < 128 bytes), the fields.
-  static_assert(kMaxFrameBytes < 128);
-  out->resize(at + frames.size() * (2 + kMaxFrameBytes));
-  char* const base = out->data();
-  char* p = base + at;
+size_t MaxFrameChunkBytes(size_t frame_count) {
+  return frame_count * kMaxChunkEntryBytes;
+}
+
+size_t EncodeFrameChunk(absl::Span<const Frame> frames, char* out) {
+  char* p = out;
   for (const Frame& frame : frames) {
     p = PutTag(1, kWireLengthDelimited, p);
     char* const length = p++;
@@ -168,7 +184,13 @@ void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out) {
     *length = static_cast<char>(end - p);
     p = end;
   }
-  out->resize(static_cast<size_t>(p - base));
+  return static_cast<size_t>(p - out);
+}
+
+void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out) {
+  const size_t at = out->size();
+  out->resize(at + MaxFrameChunkBytes(frames.size()));
+  out->resize(at + EncodeFrameChunk(frames, out->data() + at));
 }
 
 absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode) {

@@ -178,16 +178,17 @@ class HeadEyeServiceImpl::ScriptStream final
         std::min<size_t>(frames_.size(), plan_.frame_count - next_));
     const absl::Span<Frame> frames(frames_.data(), count);
     EvaluateScriptFrames(plan_, next_, frames);
-    // Encoded straight from the frames (the bytes protobuf would produce
-    // for the FrameChunk, without building its messages), then one copy
-    // into gRPC's slice.
-    bytes_.clear();
-    wire::AppendFrameChunkBytes(frames, &bytes_);
+    // Encoded straight from the frames into gRPC's slice (the bytes
+    // protobuf would produce for the FrameChunk, without building its
+    // messages, copying them or zero-filling a buffer first).
+    grpc::Slice slice(wire::MaxFrameChunkBytes(count));
+    const size_t length = wire::EncodeFrameChunk(
+        frames, reinterpret_cast<char*>(const_cast<uint8_t*>(slice.begin())));
     next_ += count;
     ++chunks_;
     service_->frames_generated_.fetch_add(count, std::memory_order_relaxed);
-    grpc::Slice slice(bytes_);
-    buffer_ = grpc::ByteBuffer(&slice, 1);
+    grpc::Slice encoded = slice.sub(0, length);
+    buffer_ = grpc::ByteBuffer(&encoded, 1);
     service_->metrics_.FramesSent(count, buffer_.Length());
     if (next_ == plan_.frame_count) {
       StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
@@ -217,11 +218,11 @@ class HeadEyeServiceImpl::ScriptStream final
   uint32_t first_ = 0;
   uint32_t next_ = 0;
   uint64_t chunks_ = 0;
-  // One chunk's frames and its bytes, reused chunk after chunk: the call's
-  // memory is the plan and one chunk, whatever the clip's length. gRPC
-  // reads the buffer until the write has completed.
+  // One chunk's frames, reused chunk after chunk, and its bytes (a slice
+  // per chunk that gRPC frees once written): the call's memory is the plan
+  // and about one chunk, whatever the clip's length. gRPC reads the buffer
+  // until the write has completed.
   std::vector<Frame> frames_;
-  std::string bytes_;
   grpc::ByteBuffer buffer_;
   absl::Status outcome_;
 };

@@ -410,5 +410,34 @@ TEST(WireScriptTest, ChunkBytesAreProtobufsSerialization) {
   }
 }
 
+// The bound holds for the largest frame there is (every field sent, the
+// varints at their longest), and EncodeFrameChunk writes exactly protobuf's
+// bytes into the caller's memory, nothing past the bound.
+TEST(WireScriptTest, EncodeFrameChunkStaysInsideItsBound) {
+  Frame widest;
+  widest.index = 0xFFFFFFFFu;
+  widest.target_index = 0xFFFFFFFFu;
+  widest.eye_phase = EyePhase::kFixation;
+  widest.head_phase = HeadPhase::kHold;
+  for (double* v :
+       {&widest.time_s, &widest.head_yaw_deg, &widest.eye_yaw_deg,
+        &widest.gaze_yaw_deg, &widest.head_pitch_deg, &widest.eye_pitch_deg,
+        &widest.gaze_pitch_deg, &widest.eyelid_closure}) {
+    *v = -1.0e300;
+  }
+  const std::vector<Frame> frames(3, widest);
+  v1::FrameChunk chunk;
+  wire::FramesToChunk(frames, &chunk);
+  const std::string expected = chunk.SerializeAsString();
+  const size_t bound = wire::MaxFrameChunkBytes(frames.size());
+  ASSERT_LE(expected.size(), bound);
+  std::string buffer(bound + 16, '\x5a');
+  const size_t written = wire::EncodeFrameChunk(frames, buffer.data());
+  ASSERT_EQ(written, expected.size());
+  EXPECT_EQ(buffer.substr(0, written), expected);
+  EXPECT_EQ(buffer.substr(bound), std::string(16, '\x5a'));
+  EXPECT_EQ(wire::EncodeFrameChunk({}, buffer.data()), 0u);
+}
+
 }  // namespace
 }  // namespace headeye
