@@ -208,6 +208,24 @@ std::vector<Blink> SpontaneousBlinksBetween(const BlinkPlan& plan,
   return blinks;
 }
 
+namespace {
+
+// Slot j's entry in the cursor, filled with its fixation time (and its
+// clip start still to be computed) if it held another slot or plan.
+BlinkCursor::Slot& SlotMemo(const BlinkPlan& plan, uint64_t slot,
+                            BlinkCursor* cursor) {
+  BlinkCursor::Slot& memo = cursor->slots[slot & 1];
+  if (memo.slot != slot || memo.plan != &plan) {
+    memo.slot = slot;
+    memo.plan = &plan;
+    memo.fixation_s = SlotFixationTime(plan.seed, slot);
+    memo.start_s = std::numeric_limits<double>::quiet_NaN();
+  }
+  return memo;
+}
+
+}  // namespace
+
 double EyelidClosureAt(const BlinkPlan& plan, double t, BlinkCursor* cursor) {
   if (!plan.enabled) return 0.0;
   BlinkCursor local;
@@ -228,13 +246,17 @@ double EyelidClosureAt(const BlinkPlan& plan, double t, BlinkCursor* cursor) {
   const double current = std::floor(fixation / kSpontaneousSlotS);
   if (current >= 0.0 && current < kSpontaneousMaxSlot) {
     uint64_t slot = static_cast<uint64_t>(current);
-    double at = SlotFixationTime(plan.seed, slot);
-    if (at > fixation && slot > 0) {
+    BlinkCursor::Slot* memo = &SlotMemo(plan, slot, &c);
+    if (memo->fixation_s > fixation && slot > 0) {
       --slot;
-      at = SlotFixationTime(plan.seed, slot);
+      memo = &SlotMemo(plan, slot, &c);
     }
-    if (at <= fixation) {
-      const double start = ClipTimeOfFixation(plan, at, &c.fixation_window);
+    if (memo->fixation_s <= fixation) {
+      if (std::isnan(memo->start_s)) {
+        memo->start_s =
+            ClipTimeOfFixation(plan, memo->fixation_s, &c.fixation_window);
+      }
+      const double start = memo->start_s;
       // Most of the time the blink is long over: skip drawing its
       // durations (the result is the same, 0).
       if (t - start < kBlinkMaxDurationS) {

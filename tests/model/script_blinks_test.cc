@@ -369,5 +369,22 @@ TEST(BlinkCursorTest, StaleOrFreshCursorSameClosure) {
   EXPECT_GT(nonzero, 1000);
 }
 
+// A cursor that remembers another plan's slots (same times, another seed
+// and other windows) still gives each plan its own closure, alternating.
+TEST(BlinkCursorTest, CursorSharedBetweenPlansSameClosure) {
+  const ScriptPlan a = ScriptPlanOf(Busy(11));
+  const ScriptPlan b = ScriptPlanOf(Busy(12));
+  BlinkCursor cursor;
+  int differ = 0;
+  for (double t = 0.0; t < std::min(a.end_time_s, b.end_time_s); t += 0.001) {
+    const double in_a = EyelidClosureAt(a.blinks, t, &cursor);
+    const double in_b = EyelidClosureAt(b.blinks, t, &cursor);
+    ASSERT_EQ(in_a, EyelidClosureAt(a.blinks, t)) << t;
+    ASSERT_EQ(in_b, EyelidClosureAt(b.blinks, t)) << t;
+    differ += in_a != in_b;
+  }
+  EXPECT_GT(differ, 100);
+}
+
 }  // namespace
 }  // namespace headeye

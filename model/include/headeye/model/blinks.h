@@ -193,11 +193,26 @@ std::vector<Blink> SpontaneousBlinksBetween(const BlinkPlan& plan,
 
 // Where the previous EyelidClosureAt landed in the plan's vectors, so that
 // a run of nearby, increasing times (a stream of frames) finds its place in
-// O(1). Any cursor, fresh or stale, gives the same closure.
+// O(1), and remembers the spontaneous slots it last looked at, so that
+// consecutive frames in one slot (a slot is several seconds long) do not
+// draw its blink time again. Any cursor, fresh or stale, gives the same
+// closure: what it remembers are values of pure functions of the plan and
+// the slot, tagged with the plan they came from (by address: do not carry
+// a cursor over to a new plan that may live where a destroyed one did).
 struct BlinkCursor {
   size_t gaze = 0;
   size_t window = 0;
   size_t fixation_window = 0;
+  // Spontaneous slot j's fixation time and clip start, in entry j % 2
+  // (the current slot and the one before it are the two EyelidClosureAt
+  // looks at). `slot` is UINT64_MAX for an empty entry.
+  struct Slot {
+    uint64_t slot = UINT64_MAX;
+    const void* plan = nullptr;
+    double fixation_s = 0.0;
+    double start_s = 0.0;  // NaN until computed.
+  };
+  Slot slots[2];
 };
 
 // The lids' closure at clip time t, in [0, 1]: the closure of the blink in
