@@ -75,28 +75,20 @@ Checksum SumOf(const std::vector<Frame>& frames) {
 
 // --- The library -------------------------------------------------------------
 
-// The clip through EvaluateFrames, as a server or exporter fills a chunk.
+// The clip through EvaluateFrames (`batched`, as the script server and the
+// exporters fill a chunk) or one EvaluateFrame call a frame (as the
+// per-frame Synthesize stream pulls them).
 void BM_Library(benchmark::State& state, const BenchRequest& r,
-                SynthesisMode mode) {
+                SynthesisMode mode, bool batched) {
   const GazePlan plan = PlanFor(r, mode);
   const uint32_t n = plan.frame_count;
   std::vector<Frame> frames(n);
   for (auto _ : state) {
-    EvaluateFrames(plan, 0, absl::MakeSpan(frames));
-    benchmark::DoNotOptimize(SumOf(frames));
-  }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
-  state.counters["frames_per_clip"] = n;
-}
-
-// The clip one EvaluateFrame call a frame, as a per-frame stream pulls it.
-void BM_LibraryPerFrame(benchmark::State& state, const BenchRequest& r,
-                        SynthesisMode mode) {
-  const GazePlan plan = PlanFor(r, mode);
-  const uint32_t n = plan.frame_count;
-  std::vector<Frame> frames(n);
-  for (auto _ : state) {
-    for (uint32_t i = 0; i < n; ++i) frames[i] = EvaluateFrame(plan, i);
+    if (batched) {
+      EvaluateFrames(plan, 0, absl::MakeSpan(frames));
+    } else {
+      for (uint32_t i = 0; i < n; ++i) frames[i] = EvaluateFrame(plan, i);
+    }
     benchmark::DoNotOptimize(SumOf(frames));
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
@@ -391,10 +383,10 @@ const int kRegistered = [] {
     for (const BenchRequest& r : kRequests) {
       benchmark::RegisterBenchmark(
           ("Library/" + m + "/" + r.name).c_str(),
-          [r, mode](benchmark::State& s) { BM_Library(s, r, mode); });
+          [r, mode](benchmark::State& s) { BM_Library(s, r, mode, true); });
       benchmark::RegisterBenchmark(
           ("LibraryPerFrame/" + m + "/" + r.name).c_str(),
-          [r, mode](benchmark::State& s) { BM_LibraryPerFrame(s, r, mode); });
+          [r, mode](benchmark::State& s) { BM_Library(s, r, mode, false); });
       if (mode == SynthesisMode::kNatural) {
         benchmark::RegisterBenchmark(
             ("BareLoop/" + m + "/" + r.name).c_str(),
