@@ -25,40 +25,36 @@
 namespace headeye {
 namespace {
 
-using LineField = v1::ModelFileLine* (v1::ModelFileRow::*)();
-using ConstLineField = const v1::ModelFileLine& (v1::ModelFileRow::*)() const;
-using HasLineField = bool (v1::ModelFileRow::*)() const;
-
 // The eight lines of a row in ParameterSet order (tables.h); their JSON
-// names are kParameterNames.
+// names are kParameterNames. Plain function pointers rather than pointers
+// to the proto's member functions: GCC 12's UndefinedBehaviorSanitizer
+// miscomputes the index into an array of member-function pointers and
+// stops the program on a false "index out of bounds" (as it did here, in
+// every server start, which writes the built-in model file).
 struct RowLine {
-  LineField mutable_line;
-  ConstLineField line;
-  HasLineField has_line;
+  v1::ModelFileLine* (*mutable_line)(v1::ModelFileRow&);
+  const v1::ModelFileLine& (*line)(const v1::ModelFileRow&);
+  bool (*has_line)(const v1::ModelFileRow&);
 };
+#define HEADEYE_ROW_LINE(field)                                       \
+  RowLine {                                                           \
+    [](v1::ModelFileRow& row) { return row.mutable_##field(); },      \
+        [](const v1::ModelFileRow& row) -> const v1::ModelFileLine& { \
+          return row.field();                                         \
+        },                                                            \
+        [](const v1::ModelFileRow& row) { return row.has_##field(); } \
+  }
 constexpr RowLine kRowLines[kParameterCount] = {
-    {&v1::ModelFileRow::mutable_eye_latency, &v1::ModelFileRow::eye_latency,
-     &v1::ModelFileRow::has_eye_latency},
-    {&v1::ModelFileRow::mutable_eye_saccade_duration,
-     &v1::ModelFileRow::eye_saccade_duration,
-     &v1::ModelFileRow::has_eye_saccade_duration},
-    {&v1::ModelFileRow::mutable_eye_vor_duration,
-     &v1::ModelFileRow::eye_vor_duration,
-     &v1::ModelFileRow::has_eye_vor_duration},
-    {&v1::ModelFileRow::mutable_eye_saccade_angle,
-     &v1::ModelFileRow::eye_saccade_angle,
-     &v1::ModelFileRow::has_eye_saccade_angle},
-    {&v1::ModelFileRow::mutable_eye_vor_angle, &v1::ModelFileRow::eye_vor_angle,
-     &v1::ModelFileRow::has_eye_vor_angle},
-    {&v1::ModelFileRow::mutable_head_latency, &v1::ModelFileRow::head_latency,
-     &v1::ModelFileRow::has_head_latency},
-    {&v1::ModelFileRow::mutable_head_movement_duration,
-     &v1::ModelFileRow::head_movement_duration,
-     &v1::ModelFileRow::has_head_movement_duration},
-    {&v1::ModelFileRow::mutable_head_movement_angle,
-     &v1::ModelFileRow::head_movement_angle,
-     &v1::ModelFileRow::has_head_movement_angle},
+    HEADEYE_ROW_LINE(eye_latency),
+    HEADEYE_ROW_LINE(eye_saccade_duration),
+    HEADEYE_ROW_LINE(eye_vor_duration),
+    HEADEYE_ROW_LINE(eye_saccade_angle),
+    HEADEYE_ROW_LINE(eye_vor_angle),
+    HEADEYE_ROW_LINE(head_latency),
+    HEADEYE_ROW_LINE(head_movement_duration),
+    HEADEYE_ROW_LINE(head_movement_angle),
 };
+#undef HEADEYE_ROW_LINE
 
 absl::Status FieldError(const std::string& path, const std::string& what) {
   absl::Status status = absl::InvalidArgumentError(absl::StrCat(path, what));
@@ -193,7 +189,7 @@ v1::ModelFile ModelTablesToFile(const ModelTables& tables,
     out->set_display_time_s(row.display_time_s);
     for (int k = 0; k < kParameterCount; ++k) {
       const LinearFit& fit = row.fits.*kParameterMembers<LinearFit>[k];
-      v1::ModelFileLine* line = (out->*kRowLines[k].mutable_line)();
+      v1::ModelFileLine* line = kRowLines[k].mutable_line(*out);
       line->set_slope(fit.slope + 0.0);
       line->set_intercept(fit.intercept + 0.0);
     }
@@ -254,10 +250,10 @@ absl::StatusOr<ModelTables> ModelTablesFromFile(const v1::ModelFile& file) {
     out.display_time_s = in.display_time_s();
     for (int k = 0; k < kParameterCount; ++k) {
       const std::string path = absl::StrCat(row_path, ".", kParameterNames[k]);
-      if (!(in.*kRowLines[k].has_line)()) {
+      if (!kRowLines[k].has_line(in)) {
         return FieldError(path, " is missing; every row needs all eight lines");
       }
-      const v1::ModelFileLine& line = (in.*kRowLines[k].line)();
+      const v1::ModelFileLine& line = kRowLines[k].line(in);
       if (absl::Status s = CheckNumber(line.has_slope(), line.slope(),
                                        path + ".slope", false);
           !s.ok()) {

@@ -15,6 +15,7 @@ cmake --preset asan -G Ninja >/dev/null
 cmake --build build-asan -j2 --target headeye-server headeye \
   headeye_model_test headeye_wire_test headeye_service_test \
   headeye_shutdown_test headeye_in_process_test headeye_server_options_test \
-  headeye_limits_test headeye_logs_test headeye_metrics_test headeye_tls_test
+  headeye_limits_test headeye_logs_test headeye_metrics_test headeye_tls_test \
+  headeye_script_service_test headeye_models_test
 ctest --preset asan -L '^(model|proto|server)$' --timeout 900
 echo "sanitizers: done in $(( $(date +%s) - start )) s"
