@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -12,6 +13,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "absl/time/clock.h"
+#include "client/retry_backoff.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/grpcpp.h"
 #include "headeye/client/remote.h"
 #include "headeye/v1/headeye.grpc.pb.h"
@@ -20,9 +23,9 @@
 namespace headeye::client {
 namespace {
 
-constexpr absl::Duration kMaxBackoff = absl::Seconds(2);
+using Deadline = std::chrono::system_clock::time_point;
 
-std::chrono::system_clock::time_point DeadlineAfter(absl::Duration d) {
+Deadline DeadlineAfter(absl::Duration d) {
   return std::chrono::system_clock::now() +
          std::chrono::microseconds(absl::ToInt64Microseconds(d));
 }
@@ -45,49 +48,102 @@ absl::Status CallStatus(const grpc::Status& status,
   return one_line;
 }
 
-// Exponential backoff between attempts after UNAVAILABLE, reset by
-// progress.
+// What a connection attempt that is still failing at the deadline failed
+// with, in gRPC's words ("failed to connect to all addresses; last error:
+// ... Connection refused", a TLS handshake error, ...), or "" when gRPC
+// has none to give (still connecting). gRPC keeps that only in the status
+// of a call that fails fast, so a health check (read-only, and refused
+// before it leaves this process while the channel is in
+// TRANSIENT_FAILURE) asks for it.
+std::string LastConnectionError(const std::shared_ptr<grpc::Channel>& channel) {
+  if (channel->GetState(false) != GRPC_CHANNEL_TRANSIENT_FAILURE) return "";
+  grpc::ClientContext context;
+  context.set_deadline(DeadlineAfter(absl::Milliseconds(100)));
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = grpc::health::v1::Health::NewStub(channel)->Check(
+      &context, grpc::health::v1::HealthCheckRequest(), &response);
+  if (status.error_code() != grpc::StatusCode::UNAVAILABLE) return "";
+  return absl::StrReplaceAll(status.error_message(), {{"\n", " "}});
+}
+
+// Waits until `channel` is connected (READY), at most until `deadline`:
+// gRPC meanwhile keeps (re)connecting with its own backoff (MakeChannel),
+// so a server that comes up is found within one reconnect backoff. OK, or
+// UNAVAILABLE naming the target, the deadline and (when gRPC has it) why
+// the last connection attempt failed.
+absl::Status AwaitConnected(const std::shared_ptr<grpc::Channel>& channel,
+                            const RemoteOptions& options, Deadline deadline) {
+  if (channel->WaitForConnected(deadline)) return absl::OkStatus();
+  const std::string why = LastConnectionError(channel);
+  return absl::UnavailableError(absl::StrCat(
+      "could not connect to ", options.target, " within the deadline of ",
+      absl::FormatDuration(options.deadline),
+      why.empty() ? " (still connecting)" : ": ", why));
+}
+
+// Counts UNAVAILABLE attempts in a row without progress and sleeps the
+// jittered backoff (retry_backoff.h) between them.
 class Retrier {
  public:
   explicit Retrier(const RemoteOptions& options)
-      : options_(options), backoff_(options.initial_backoff) {}
+      : max_retries_(options.max_retries),
+        backoff_(options.initial_backoff, std::random_device()()) {}
 
   // Whether another attempt may follow a failure with `status`; if so,
   // sleeps the backoff first.
   bool ShouldRetry(const absl::Status& status) {
     if (status.code() != absl::StatusCode::kUnavailable ||
-        retries_ >= options_.max_retries) {
+        retries_ >= max_retries_) {
       return false;
     }
     ++retries_;
-    absl::SleepFor(backoff_);
-    backoff_ = std::min(backoff_ * 2, kMaxBackoff);
+    absl::SleepFor(backoff_.Next());
     return true;
   }
 
   // An attempt delivered something: the next failure starts afresh.
   void Progressed() {
     retries_ = 0;
-    backoff_ = options_.initial_backoff;
+    backoff_.Reset();
   }
 
  private:
-  const RemoteOptions& options_;
-  absl::Duration backoff_;
+  const int max_retries_;
+  RetryBackoff backoff_;
   int retries_ = 0;
 };
+
+// One call with retries: each attempt gets its own deadline, waits for the
+// channel within it (AwaitConnected) and then makes `call(deadline)`, which
+// returns the call's status; UNAVAILABLE from either is retried (Retrier).
+// The call itself fails fast rather than waiting for ready: the channel
+// was READY a moment before, and a connection lost in between is then a
+// quick UNAVAILABLE and a retry that waits again, instead of a wait that
+// would end as DEADLINE_EXCEEDED.
+template <typename Call>
+absl::Status CallWithRetries(const std::shared_ptr<grpc::Channel>& channel,
+                             const RemoteOptions& options, Call call) {
+  Retrier retrier(options);
+  for (;;) {
+    const Deadline deadline = DeadlineAfter(options.deadline);
+    absl::Status status = AwaitConnected(channel, options, deadline);
+    if (status.ok()) status = call(deadline);
+    if (status.ok() || !retrier.ShouldRetry(status)) return status;
+  }
+}
 
 class RemoteClient final : public Client {
  public:
   RemoteClient(std::shared_ptr<grpc::Channel> channel, RemoteOptions options)
-      : stub_(v1::HeadEyeService::NewStub(channel)),
+      : channel_(std::move(channel)),
+        stub_(v1::HeadEyeService::NewStub(channel_)),
         options_(std::move(options)) {}
 
   absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
                           const FrameSink& sink) override {
-    return Resume(start_frame, [&](uint32_t* next) {
+    return Resume(start_frame, [&](uint32_t* next, Deadline deadline) {
       grpc::ClientContext context;
-      context.set_deadline(DeadlineAfter(options_.deadline));
+      context.set_deadline(deadline);
       std::unique_ptr<grpc::ClientReader<v1::HeadEyeFrame>> reader =
           stub_->Synthesize(
               &context, wire::RequestToProto(request, *next, options_.model));
@@ -105,9 +161,9 @@ class RemoteClient final : public Client {
     // Built once: a resumed attempt changes only start_frame.
     v1::GazeScript proto =
         wire::ScriptToProto(script, start_frame, 0, options_.model);
-    return Resume(start_frame, [&](uint32_t* next) {
+    return Resume(start_frame, [&](uint32_t* next, Deadline deadline) {
       grpc::ClientContext context;
-      context.set_deadline(DeadlineAfter(options_.deadline));
+      context.set_deadline(deadline);
       proto.set_start_frame(*next);
       std::unique_ptr<grpc::ClientReader<v1::FrameChunk>> reader =
           stub_->SynthesizeScript(&context, proto);
@@ -129,32 +185,37 @@ class RemoteClient final : public Client {
   }
 
   absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
-    Retrier retrier(options_);
-    for (;;) {
-      grpc::ClientContext context;
-      context.set_deadline(DeadlineAfter(options_.deadline));
-      v1::GazePlan reply;
-      const grpc::Status status = stub_->Plan(
-          &context, wire::RequestToProto(request, 0, options_.model), &reply);
-      absl::Status result = CallStatus(status, context);
-      if (result.ok()) return wire::PlanFromProto(reply);
-      if (!retrier.ShouldRetry(result)) return result;
-    }
+    const v1::GazeRequest proto =
+        wire::RequestToProto(request, 0, options_.model);
+    v1::GazePlan reply;
+    const absl::Status status =
+        CallWithRetries(channel_, options_, [&](Deadline deadline) {
+          grpc::ClientContext context;
+          context.set_deadline(deadline);
+          reply.Clear();
+          return CallStatus(stub_->Plan(&context, proto, &reply), context);
+        });
+    if (!status.ok()) return status;
+    return wire::PlanFromProto(reply);
   }
 
  private:
-  // Attempts from start_frame until one ends the stream: `attempt(&next)`
-  // makes one call from next on and advances next past every frame it
-  // delivered to the sink, returning the call's status (or the sink's).
-  // UNAVAILABLE is retried from the next frame missing, with backoff reset
-  // by progress.
+  // Attempts from start_frame until one ends the stream: each waits for
+  // the channel within its deadline (AwaitConnected), then
+  // `attempt(&next, deadline)` makes one call from next on and advances
+  // next past every frame it delivered to the sink, returning the call's
+  // status (or the sink's). UNAVAILABLE is retried from the next frame
+  // missing, with backoff reset by progress; the call fails fast, as in
+  // CallWithRetries.
   template <typename Attempt>
   absl::Status Resume(uint32_t start_frame, Attempt attempt) {
     uint32_t next = start_frame;
     Retrier retrier(options_);
     for (;;) {
       const uint32_t attempt_start = next;
-      absl::Status status = attempt(&next);
+      const Deadline deadline = DeadlineAfter(options_.deadline);
+      absl::Status status = AwaitConnected(channel_, options_, deadline);
+      if (status.ok()) status = attempt(&next, deadline);
       if (next != attempt_start) retrier.Progressed();
       if (status.ok()) return status;
       // A resumed attempt told that start_frame >= N: frame next - 1 was
@@ -197,6 +258,7 @@ class RemoteClient final : public Client {
     return CallStatus(reader.Finish(), context);
   }
 
+  const std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::HeadEyeService::Stub> stub_;
   const RemoteOptions options_;
 };
@@ -307,25 +369,23 @@ std::unique_ptr<Client> MakeRemoteClient(std::shared_ptr<grpc::Channel> channel,
 absl::StatusOr<std::vector<ModelInfo>> ListModels(
     std::shared_ptr<grpc::Channel> channel, const RemoteOptions& options) {
   std::unique_ptr<v1::HeadEyeService::Stub> stub =
-      v1::HeadEyeService::NewStub(std::move(channel));
-  Retrier retrier(options);
-  for (;;) {
-    grpc::ClientContext context;
-    context.set_deadline(DeadlineAfter(options.deadline));
-    v1::ListModelsResponse reply;
-    const grpc::Status status =
-        stub->ListModels(&context, v1::ListModelsRequest(), &reply);
-    absl::Status result = CallStatus(status, context);
-    if (result.ok()) {
-      std::vector<ModelInfo> models;
-      for (const v1::ModelInfo& info : reply.models()) {
-        models.push_back(
-            {info.name(), info.content_sha256(), info.description()});
-      }
-      return models;
-    }
-    if (!retrier.ShouldRetry(result)) return result;
+      v1::HeadEyeService::NewStub(channel);
+  v1::ListModelsResponse reply;
+  const absl::Status status =
+      CallWithRetries(channel, options, [&](Deadline deadline) {
+        grpc::ClientContext context;
+        context.set_deadline(deadline);
+        reply.Clear();
+        return CallStatus(
+            stub->ListModels(&context, v1::ListModelsRequest(), &reply),
+            context);
+      });
+  if (!status.ok()) return status;
+  std::vector<ModelInfo> models;
+  for (const v1::ModelInfo& info : reply.models()) {
+    models.push_back({info.name(), info.content_sha256(), info.description()});
   }
+  return models;
 }
 
 absl::StatusOr<std::vector<ModelInfo>> ListModels(

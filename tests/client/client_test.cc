@@ -3,22 +3,27 @@
 //
 // headeye::client: the remote client against the server library running
 // in-process gives the same frames and plans as the local one, keeps error
-// codes and fields, retries UNAVAILABLE within bounds; the invalid-option
-// matrix; the local client with custom tables.
+// codes and fields, waits for a server that comes up late, ends a
+// never-coming one at the deadline, retries UNAVAILABLE within bounds with a
+// jittered backoff; the invalid-option matrix; the local client with custom
+// tables.
 
 #include "headeye/client/client.h"
 
 #include <chrono>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "client/retry_backoff.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "headeye/client/remote.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
+#include "headeye/model/script.h"
 #include "proto/wire.h"
 #include "server/server.h"
 #include "tests/support/tolerance.h"
@@ -117,31 +122,190 @@ TEST(RemoteClientTest, ErrorsKeepTheirCodeAndField) {
   EXPECT_EQ(seen, 100);
 }
 
-TEST(RemoteClientTest, UnreachableServerIsUnavailableAfterBoundedRetries) {
-  // A port nothing listens on: bind one, note it, close it.
+// A loopback port nothing listens on now: a server's, the server gone.
+int FreePort() {
   std::unique_ptr<server::HeadEyeServer> gone = StartServer();
-  ASSERT_NE(gone, nullptr);
+  if (gone == nullptr) return 0;
   const int port = gone->port();
   gone.reset();
-  client::RemoteOptions options;
-  options.target = "127.0.0.1:" + std::to_string(port);
-  options.max_retries = 2;
-  options.initial_backoff = absl::Milliseconds(50);
-  auto remote = *client::MakeRemoteClient(options);
+  return port;
+}
+
+GazeRequest SmallRequest() {
   GazeRequest request;
   request.angle_deg = 1;
   request.display_time_s = 1;
   request.fps = 30;
+  return request;
+}
+
+GazeScript SmallScript() {
+  GazeScript script;
+  script.targets = {{0.2, 30.0, 10.0, 0.0}, {0.9, -20.0, 0.0, 0.0}};
+  script.fps = 60;
+  script.mode = SynthesisMode::kNatural;
+  return script;
+}
+
+// The four calls of the library: each one's status, against `options`.
+struct Calls {
+  absl::Status synthesize, script, plan, list_models;
+};
+
+Calls CallEverything(const client::RemoteOptions& options,
+                     size_t* frames_out = nullptr) {
+  auto count = [](size_t* n) {
+    return [n](const Frame&) {
+      ++*n;
+      return absl::OkStatus();
+    };
+  };
+  Calls calls;
+  size_t synth_frames = 0, script_frames = 0;
+  // Each on its own client (its own channel), all at once.
+  std::vector<std::thread> threads;
+  threads.emplace_back([&] {
+    calls.synthesize =
+        (*client::MakeRemoteClient(options))
+            ->Synthesize(SmallRequest(), 0, count(&synth_frames));
+  });
+  threads.emplace_back([&] {
+    calls.script =
+        (*client::MakeRemoteClient(options))
+            ->SynthesizeScript(SmallScript(), 0, count(&script_frames));
+  });
+  threads.emplace_back([&] {
+    calls.plan =
+        (*client::MakeRemoteClient(options))->Plan(SmallRequest()).status();
+  });
+  threads.emplace_back(
+      [&] { calls.list_models = client::ListModels(options).status(); });
+  for (std::thread& t : threads) t.join();
+  if (frames_out != nullptr) *frames_out = synth_frames + script_frames;
+  return calls;
+}
+
+TEST(RemoteClientTest, FirstAttemptWaitsForAServerThatComesUpLate) {
+  const int port = FreePort();
+  ASSERT_NE(port, 0);
+  client::RemoteOptions options;
+  options.target = "127.0.0.1:" + std::to_string(port);
+  options.max_retries = 0;  // Only waiting can succeed, not retrying.
+  options.deadline = absl::Seconds(20);
+  std::unique_ptr<server::HeadEyeServer> late;
+  std::thread starter([&] {
+    std::this_thread::sleep_for(milliseconds(1500));
+    server::ServerOptions server_options;
+    server_options.listen = options.target;
+    absl::StatusOr<std::unique_ptr<server::HeadEyeServer>> started =
+        server::HeadEyeServer::Start(server_options);
+    ASSERT_TRUE(started.ok()) << started.status();
+    late = *std::move(started);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  size_t frames = 0;
+  const Calls calls = CallEverything(options, &frames);
+  const auto took = std::chrono::steady_clock::now() - start;
+  starter.join();
+  EXPECT_TRUE(calls.synthesize.ok()) << calls.synthesize;
+  EXPECT_TRUE(calls.script.ok()) << calls.script;
+  EXPECT_TRUE(calls.plan.ok()) << calls.plan;
+  EXPECT_TRUE(calls.list_models.ok()) << calls.list_models;
+  // 31 frames of the request and 1.9 s at 60 fps of the script (its last
+  // shift, at 0.9 s, lasts about a second).
+  EXPECT_GT(frames, 31u + 60u);
+  EXPECT_GE(took, milliseconds(1500));
+  // Found within gRPC's reconnect backoff (at most 2 s + 20 %) of coming
+  // up, on this loaded machine with some slack.
+  EXPECT_LT(took, milliseconds(1500 + 2400 + 2000));
+}
+
+TEST(RemoteClientTest, ANeverComingServerEndsAtTheDeadlineNamingIt) {
+  const int port = FreePort();
+  ASSERT_NE(port, 0);
+  client::RemoteOptions options;
+  options.target = "127.0.0.1:" + std::to_string(port);
+  options.max_retries = 0;
+  options.deadline = absl::Seconds(1);
+  const auto start = std::chrono::steady_clock::now();
+  const Calls calls = CallEverything(options);
+  const auto took = std::chrono::steady_clock::now() - start;
+  for (const absl::Status* status :
+       {&calls.synthesize, &calls.script, &calls.plan, &calls.list_models}) {
+    EXPECT_EQ(status->code(), absl::StatusCode::kUnavailable) << *status;
+    EXPECT_THAT(std::string(status->message()),
+                HasSubstr("could not connect to " + options.target +
+                          " within the deadline of 1s"));
+    // Why: gRPC's own words for the last connection attempt.
+    EXPECT_THAT(std::string(status->message()),
+                HasSubstr("Connection refused"));
+    EXPECT_EQ(std::string(status->message()).find('\n'), std::string::npos);
+  }
+  // Every call waited its deadline, then ended (the four ran side by side).
+  EXPECT_GE(took, milliseconds(1000));
+  EXPECT_LT(took, milliseconds(1000 + 1500));
+}
+
+TEST(RemoteClientTest, UnreachableServerIsUnavailableAfterBoundedRetries) {
+  const int port = FreePort();
+  ASSERT_NE(port, 0);
+  client::RemoteOptions options;
+  options.target = "127.0.0.1:" + std::to_string(port);
+  options.max_retries = 2;
+  options.initial_backoff = absl::Milliseconds(50);
+  options.deadline = absl::Milliseconds(400);
+  auto remote = *client::MakeRemoteClient(options);
   const auto start = std::chrono::steady_clock::now();
   const absl::Status status = remote->Synthesize(
-      request, 0, [](const Frame&) { return absl::OkStatus(); });
+      SmallRequest(), 0, [](const Frame&) { return absl::OkStatus(); });
   const auto took = std::chrono::steady_clock::now() - start;
   EXPECT_EQ(status.code(), absl::StatusCode::kUnavailable) << status;
-  // Two retries: backoffs of 50 and 100 ms, not more.
-  EXPECT_GE(took, milliseconds(150));
-  EXPECT_LT(took, milliseconds(5000));
-  EXPECT_EQ(remote->Plan(request).status().code(),
+  // Three attempts of 400 ms each, two backoffs of 50 and 100 ms (-20 %),
+  // not more.
+  EXPECT_GE(took, milliseconds(3 * 400 + 40 + 80));
+  EXPECT_LT(took, milliseconds(3 * 400 + 60 + 120 + 2000));
+  EXPECT_EQ(remote->Plan(SmallRequest()).status().code(),
             absl::StatusCode::kUnavailable);
+}
+
+// The pause between attempts: base initial x 2^k up to the cap, each pause
+// within +-20 % of its base, spread over that whole range, reset by
+// progress.
+TEST(RetryBackoffTest, DoublesToTheCapWithTwentyPercentJitter) {
+  client::RetryBackoff backoff(absl::Milliseconds(100), 1);
+  const std::vector<int64_t> bases_ms = {100, 200, 400, 800, 1600, 2000, 2000};
+  for (int64_t base_ms : bases_ms) {
+    ASSERT_EQ(backoff.base(), absl::Milliseconds(base_ms));
+    const absl::Duration pause = backoff.Next();
+    EXPECT_GE(pause, absl::Milliseconds(base_ms) * 0.8);
+    EXPECT_LT(pause, absl::Milliseconds(base_ms) * 1.2);
+  }
+  backoff.Reset();
+  EXPECT_EQ(backoff.base(), absl::Milliseconds(100));
+
+  // At the cap: 2000 draws fill [1.6 s, 2.4 s), their mean is 2 s.
+  for (int k = 0; k < 5; ++k) backoff.Next();
+  absl::Duration low = absl::InfiniteDuration(), high, sum;
+  for (int k = 0; k < 2000; ++k) {
+    const absl::Duration pause = backoff.Next();
+    low = std::min(low, pause);
+    high = std::max(high, pause);
+    sum += pause;
+  }
+  EXPECT_GE(low, absl::Milliseconds(1600));
+  EXPECT_LT(low, absl::Milliseconds(1610));
+  EXPECT_LT(high, absl::Milliseconds(2400));
+  EXPECT_GT(high, absl::Milliseconds(2390));
+  EXPECT_NEAR(absl::ToDoubleMilliseconds(sum / 2000), 2000.0, 20.0);
+
+  // An initial backoff above the cap is its own cap.
+  client::RetryBackoff slow(absl::Seconds(5), 2);
+  slow.Next();
+  EXPECT_EQ(slow.base(), absl::Seconds(5));
+  // Different seeds, different pauses (clients spread out).
+  client::RetryBackoff a(absl::Milliseconds(100), 3),
+      b(absl::Milliseconds(100), 4);
+  EXPECT_NE(a.Next(), b.Next());
 }
 
 // --- the invalid-option matrix: each names the option (never a CLI flag) in

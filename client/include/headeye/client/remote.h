@@ -26,14 +26,27 @@ struct RemoteOptions {
   // gRPC target: "host:port", "dns:///name:port", or a list such as
   // "ipv4:127.0.0.1:50051,127.0.0.1:50052" (balanced round_robin). Required.
   std::string target = "127.0.0.1:50051";
-  // Deadline of each call; each attempt of a resumed stream gets its own.
-  // Finite and > 0.
+  // Deadline of each attempt of a call, finite and > 0: an attempt first
+  // waits for the channel to connect (a server that is restarting, or not
+  // up yet, is waited for), then makes the call, both within this one
+  // deadline; a resumed stream's next attempt gets a fresh one. An attempt
+  // that cannot connect in time ends UNAVAILABLE "could not connect to
+  // <target> within the deadline of <deadline>: <gRPC's reason for the
+  // last connection attempt>" (one line), which counts as a retry.
   absl::Duration deadline = absl::Seconds(30);
-  // Reconnect attempts in a row without progress after a stream or call
-  // fails with UNAVAILABLE, >= 0; each attempt resumes at the next frame not
-  // yet delivered, and an attempt that delivers frames resets the count.
+  // Attempts in a row without progress after an attempt fails with
+  // UNAVAILABLE (server restarted, connection lost, could not connect within
+  // the deadline), >= 0; 0 = one attempt only. Each attempt resumes at the
+  // next frame not yet delivered, and an attempt that delivers a frame
+  // resets the count. So a server that never comes up fails a call after
+  // (max_retries + 1) x deadline plus the backoffs.
   int max_retries = 5;
-  // First backoff before a retry, > 0, doubled each retry up to 2 s.
+  // The pause before the first retry, > 0. Before retry k (k = 1, 2, ...,
+  // counted from the last progress) the client sleeps
+  // min(initial_backoff x 2^(k-1), max(2 s, initial_backoff)) x U, U
+  // uniform in [0.8, 1.2): +-20 % jitter, so that clients which lost the
+  // same server at once do not retry in step while the mean stays the
+  // doubling schedule (client/retry_backoff.h). Progress resets it.
   absl::Duration initial_backoff = absl::Milliseconds(100);
   // TLS: a PEM CA bundle to verify the server with; empty = plaintext.
   // With tls_cert and tls_key (PEM, both or neither) the client presents
@@ -71,18 +84,25 @@ absl::Status ValidateRemoteOptions(const RemoteOptions& options);
 
 // The channel a remote client uses for `options.target`: plaintext, or TLS
 // with options.tls_* (files read here; ValidateRemoteOptions first),
-// round_robin over every address the target resolves to, and reconnect
-// backoff starting at options.initial_backoff (at most 2 s) so that a
-// restarted server is found again quickly.
+// round_robin over every address the target resolves to, and gRPC's
+// reconnect backoff starting at options.initial_backoff (1 ms to 2 s) and
+// growing (x1.6, +-20 %) to at most 2 s, so that a restarted server is
+// found again within about 2.4 s of coming up, however long it was down.
 std::shared_ptr<grpc::Channel> MakeChannel(const RemoteOptions& options);
 
 // A client calling the server at options.target (after
-// ValidateRemoteOptions). Synthesize resumes a stream that breaks with
-// UNAVAILABLE (server restarted, connection lost): after a backoff it calls
-// again with start_frame = the next frame not yet delivered, so the sink sees
-// every frame exactly once, in order. Plan retries UNAVAILABLE the same way.
-// Other errors return at once with the server's code, message and (when the
-// server named one) field payload.
+// ValidateRemoteOptions). Every attempt of every call (Synthesize,
+// SynthesizeScript, Plan, ListModels) waits for the channel to connect
+// within its deadline instead of failing at once while the server is down
+// or restarting. Synthesize and SynthesizeScript resume a stream that
+// breaks with UNAVAILABLE (server restarted, connection lost): after the
+// backoff they call again with start_frame = the next frame not yet
+// delivered, so the sink sees every frame exactly once, in order. Plan and
+// ListModels retry UNAVAILABLE the same way. Other errors return at once
+// with the server's code, message and (when the server named one) field
+// payload; DEADLINE_EXCEEDED (a call that connected but did not finish in
+// time) is not retried. CheckHealth (health.h) is the exception that does
+// not wait: a probe reports what it sees.
 absl::StatusOr<std::unique_ptr<Client>> MakeRemoteClient(
     const RemoteOptions& options);
 
