@@ -31,7 +31,6 @@
 namespace headeye::cli {
 namespace {
 
-
 // A validation error from the model or the server, re-worded to lead with
 // the CLI flag for its field.
 absl::Status WithFlag(const absl::Status& status) {
@@ -285,6 +284,7 @@ std::string FlagForField(const std::string& field) {
       {client::kTargetOption, "--target"},
       {client::kDeadlineOption, "--deadline"},
       {client::kMaxRetriesOption, "--max-retries"},
+      {client::kInitialBackoffOption, "--initial-backoff"},
       {client::kTlsCaOption, "--tls-ca"},
       {client::kTlsCertOption, "--tls-cert"},
       {client::kTlsKeyOption, "--tls-key"},

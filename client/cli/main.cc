@@ -78,12 +78,22 @@ ABSL_FLAG(std::string, target, "127.0.0.1:50051",
           "The headeye-server to call (without --local): host:port, "
           "dns:///name:port, or ipv4:host:port,host:port (round_robin).");
 ABSL_FLAG(absl::Duration, deadline, absl::Seconds(30),
-          "Deadline of each call to the server (each attempt of a resumed "
-          "stream gets its own), e.g. 30s, 500ms; > 0.");
+          "Deadline of each attempt of a call to the server, e.g. 30s, "
+          "500ms; > 0. An attempt waits up to this long for the server to "
+          "accept a connection (one that is down or restarting is waited "
+          "for), then makes the call within what is left; each attempt of a "
+          "resumed stream gets its own.");
 ABSL_FLAG(int, max_retries, 5,
-          "When a stream breaks with UNAVAILABLE (server restarted), "
-          "reconnect and resume from the next frame up to this many times in "
-          "a row without progress (backoff 100 ms doubling to 2 s); >= 0.");
+          "When an attempt fails with UNAVAILABLE (server restarted, "
+          "connection lost, no connection within --deadline), try again, "
+          "resuming a stream at the next frame, up to this many times in a "
+          "row without progress (a frame received resets the count); >= 0. "
+          "A server that never comes up fails after (this + 1) x "
+          "--deadline.");
+ABSL_FLAG(absl::Duration, initial_backoff, absl::Milliseconds(100),
+          "The pause before the first retry, > 0; it doubles each retry up "
+          "to 2 s (or up to itself if longer), each pause jittered by +-20 "
+          "%, and progress resets it.");
 ABSL_FLAG(std::string, tls_ca, "",
           "PEM CA bundle that signed the server's certificate: call the "
           "server over TLS (without it, plaintext).");
@@ -299,8 +309,10 @@ constexpr char kUsage[] =
     "server serves otherwise (docs/calibration.md)."
     "\n"
     "Without --local, commands call the headeye-server at --target (default\n"
-    "127.0.0.1:50051), each call with --deadline (30s); a stream broken by\n"
-    "UNAVAILABLE resumes at the next frame (--max-retries, 5).\n"
+    "127.0.0.1:50051). Each attempt waits for the server to be reachable\n"
+    "and ends within --deadline (30s); an attempt that fails with\n"
+    "UNAVAILABLE is retried and a broken stream resumes at the next frame\n"
+    "(--max-retries, 5; --initial-backoff, 100ms). health does not wait.\n"
     "\n"
     "Exit status: 0 success, 1 the call or the output failed, 2 bad flags\n"
     "or input (one line on stderr names the flag and its range).";
@@ -374,6 +386,7 @@ int main(int argc, char** argv) {
   options.remote.target = absl::GetFlag(FLAGS_target);
   options.remote.deadline = absl::GetFlag(FLAGS_deadline);
   options.remote.max_retries = absl::GetFlag(FLAGS_max_retries);
+  options.remote.initial_backoff = absl::GetFlag(FLAGS_initial_backoff);
   options.remote.tls_ca = absl::GetFlag(FLAGS_tls_ca);
   options.remote.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   options.remote.tls_key = absl::GetFlag(FLAGS_tls_key);

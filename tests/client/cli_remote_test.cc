@@ -42,19 +42,6 @@ std::vector<std::string> With(std::vector<std::string> args,
   return args;
 }
 
-// Where two outputs first differ, for a readable failure.
-std::string FirstDifference(const std::string& a, const std::string& b) {
-  const std::vector<std::string> la = SplitLines(a), lb = SplitLines(b);
-  for (size_t i = 0; i < std::min(la.size(), lb.size()); ++i) {
-    if (la[i] != lb[i]) {
-      return "line " + std::to_string(i + 1) + ": '" + la[i] + "' vs '" +
-             lb[i] + "'";
-    }
-  }
-  return "line counts " + std::to_string(la.size()) + " vs " +
-         std::to_string(lb.size());
-}
-
 class CliRemoteTest : public SharedServerTest {
  protected:
   std::vector<std::string> Remote(const std::string& command) const {
@@ -165,18 +152,31 @@ TEST_F(CliRemoteTest, ServerErrorsAreOneLineWithTheCodeLikeLocal) {
   EXPECT_EQ(remote.stdout_text, "");
 }
 
+// Nothing listens, and nothing comes: each attempt waits its --deadline
+// for a connection (two attempts with --max-retries 1), then one stderr
+// line says which target could not be reached within which deadline, and
+// why.
 TEST_F(CliRemoteTest, UnreachableServerIsOneUnavailableLine) {
   ServerProcess gone;
   ASSERT_TRUE(gone.Start());
   const std::string target = gone.target();
   ASSERT_TRUE(gone.Stop(SIGTERM).ok());
   for (const std::string command : {"synth", "plan"}) {
+    const auto start = std::chrono::steady_clock::now();
     const SubprocessResult result =
-        RunCli({command, "--target", target, "--max-retries", "1", "--angle",
-                "10", "--display-time", "1", "--fps", "30"});
+        RunCli({command, "--target", target, "--max-retries", "1", "--deadline",
+                "1s", "--angle", "10", "--display-time", "1", "--fps", "30"});
+    const auto took = std::chrono::steady_clock::now() - start;
     EXPECT_EQ(result.exit_code, 1) << result.Describe();
     ASSERT_EQ(SplitLines(result.stderr_text).size(), 1u) << result.stderr_text;
-    EXPECT_THAT(result.stderr_text, StartsWith("headeye: UNAVAILABLE: "));
+    EXPECT_THAT(result.stderr_text,
+                StartsWith("headeye: UNAVAILABLE: could not connect to " +
+                           target + " within the deadline of 1s: "));
+    EXPECT_THAT(result.stderr_text, HasSubstr("Connection refused"));
+    EXPECT_EQ(result.stdout_text, "");
+    // Two attempts of 1 s and a backoff of 100 ms (-20 %); not much more.
+    EXPECT_GE(took, milliseconds(2080));
+    EXPECT_LT(took, milliseconds(2120 + 3000));
   }
 }
 
@@ -206,6 +206,11 @@ TEST_F(CliRemoteTest, EveryCallHasTheDeadlineFlag) {
                                     "--display-time", "2", "--fps", "60"}));
   EXPECT_EQ(retries.exit_code, 2) << retries.Describe();
   EXPECT_THAT(retries.stderr_text, StartsWith("headeye: --max-retries: "));
+  const SubprocessResult backoff =
+      RunCli(With(Remote("synth"), {"--initial-backoff", "0s", "--angle", "55",
+                                    "--display-time", "2", "--fps", "60"}));
+  EXPECT_EQ(backoff.exit_code, 2) << backoff.Describe();
+  EXPECT_THAT(backoff.stderr_text, StartsWith("headeye: --initial-backoff: "));
 }
 
 // The server is killed (SIGKILL: no goodbye) while the CLI is mid-stream

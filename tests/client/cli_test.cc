@@ -413,7 +413,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlag{"--fps", "-30", "(0, 1000]", "fps_m30"},
         BadFlag{"--fps", "1000.0000000000001", "(0, 1000]", "fps_past_1000"},
         BadFlag{"--fps", nullptr, "(0, 1000]", "fps_missing"},
-        BadFlag{"--mode", "fast", "gaze_locked, paper or natural", "mode_unknown"},
+        BadFlag{"--mode", "fast", "gaze_locked, paper or natural",
+                "mode_unknown"},
         BadFlag{"--mode", "", "gaze_locked, paper or natural", "mode_empty"}),
     [](const ::testing::TestParamInfo<BadFlag>& info) {
       return std::string(info.param.label);
@@ -475,7 +476,7 @@ TEST(CliHelpTest, ExitsWithoutRunningAndMentionsEachFlag) {
   for (const char* flag :
        {"--angle", "--display-time", "--fps", "--mode", "--format", "--out",
         "--local", "--start-frame", "--target", "--deadline", "--max-retries",
-        "--compare-modes"}) {
+        "--initial-backoff", "--compare-modes"}) {
     EXPECT_THAT(text, HasSubstr(flag));
   }
   EXPECT_THAT(text, HasSubstr("synth"));

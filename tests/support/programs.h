@@ -12,6 +12,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -44,6 +45,20 @@ inline SubprocessResult RunHeadeye(const std::vector<std::string>& args,
   std::vector<std::string> argv = {kCliPath};
   argv.insert(argv.end(), args.begin(), args.end());
   return RunSubprocess(argv, options);
+}
+
+// Where two program outputs first differ ("line 12: 'a' vs 'b'", or the
+// line counts), for a readable failure instead of megabytes of text.
+inline std::string FirstDifference(const std::string& a, const std::string& b) {
+  const std::vector<std::string> la = SplitLines(a), lb = SplitLines(b);
+  for (size_t i = 0; i < std::min(la.size(), lb.size()); ++i) {
+    if (la[i] != lb[i]) {
+      return "line " + std::to_string(i + 1) + ": '" + la[i] + "' vs '" +
+             lb[i] + "'";
+    }
+  }
+  return "line counts " + std::to_string(la.size()) + " vs " +
+         std::to_string(lb.size());
 }
 
 // headeye-server in a child process. Start() binds 127.0.0.1:0 (or a given
