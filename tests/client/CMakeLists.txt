@@ -5,6 +5,12 @@ headeye_test(headeye_client_test LABEL client SOURCES client_test.cc
 headeye_test(headeye_cli_test LABEL client SOURCES cli_test.cc)
 headeye_test(headeye_cli_remote_test LABEL client SOURCES cli_remote_test.cc
   LIBS headeye::wire)
+# Resume against a server that is down at the start, killed mid-stream, or
+# killed 20 times at random points: every case is a ctest test of its own
+# (client.ServerDownAtStartTest/..., client.RandomKillsTest/...), so that
+# `ctest -j2 -R 'ServerDown|RandomKills'` runs them side by side.
+headeye_test(headeye_cli_resume_test LABEL client SOURCES cli_resume_test.cc
+  TIMEOUT 120)
 # Client::SynthesizeScript: local, remote over the real binary, resume
 # across a server kill and restart.
 headeye_test(headeye_script_client_test LABEL client
