@@ -29,6 +29,14 @@
 // name and every field present (a proto3 JSON parser reads it). Errors: one
 // line on stderr, "headeye_client: CODE: message" for the server's, exit
 // status 1; bad arguments exit 2.
+//
+// Like the headeye CLI, the client waits for the server within --deadline
+// (client.waitForReady): a server that is still starting or restarting is
+// waited for instead of failing at once, and one that accepts no connection
+// in time is "UNAVAILABLE: could not connect to TARGET within the deadline of
+// Ns". The call then runs with waitForReady and the rest of the deadline. It
+// makes one call and does not resume a broken stream (the headeye CLI and
+// the C++ client library do).
 
 import {createRequire} from 'node:module';
 import path from 'node:path';
@@ -237,13 +245,30 @@ function main() {
     mode: MODES[args.mode],
     start_frame: args.startFrame,
   };
-  const options = {deadline: Date.now() + args.deadline * 1000};
+  const deadline = Date.now() + args.deadline * 1000;
+  client.waitForReady(deadline, (error) => {
+    if (error) {
+      fail(`UNAVAILABLE: could not connect to ${args.target} within the ` +
+           `deadline of ${args.deadline}s`, EXIT_FAILURE);
+      client.close();
+      return;
+    }
+    callServer(grpc, client, args, request, deadline);
+  });
+}
+
+// The one call, on a connected client; `deadline` in ms since the epoch.
+function callServer(grpc, client, args, request, deadline) {
+  const options = {deadline};
+  // Should the connection drop before the call starts, the call waits for
+  // the next one (within the deadline) instead of failing.
+  const metadata = new grpc.Metadata({waitForReady: true});
   const rpcError = (error) => {
     fail(`${statusName(grpc, error.code)}: ${error.details}`, EXIT_FAILURE);
   };
 
   if (args.plan) {
-    client.Plan(request, options, (error, plan) => {
+    client.Plan(request, metadata, options, (error, plan) => {
       if (error) {
         rpcError(error);
       } else {
@@ -254,7 +279,7 @@ function main() {
     return;
   }
 
-  const call = client.Synthesize(request, options);
+  const call = client.Synthesize(request, metadata, options);
   // Lines are handed to stdout in blocks; when the pipe is full the stream
   // is paused (HTTP/2 flow control then slows the server) until it drains.
   let pending = '';

@@ -21,6 +21,14 @@ server sent, spelled as the headeye CLI spells them (C++ std::to_chars:
 "55", "1e-04"), so the output is byte-identical to `headeye synth`. Errors: one line on stderr with the
 gRPC code and message, exit status 1 (2 for bad arguments).
 
+Like the headeye CLI, the client waits for the server within --deadline: a
+server that is still starting (or restarting) is waited for rather than
+failing the call at once, and one that does not accept a connection in time
+is "UNAVAILABLE: could not connect to TARGET within the deadline of Ns". The
+call then runs with wait_for_ready=True and what is left of the deadline.
+(It makes one call and does not resume a broken stream: the headeye CLI and
+the C++ client library do.)
+
 With --script FILE.json the client streams a gaze script instead
 (SynthesizeScript): FILE.json is a headeye.v1.GazeScript in proto3 JSON
 (read with google.protobuf.json_format, e.g. {"targets": [{"onsetS": 0.2,
@@ -33,6 +41,7 @@ head_pitch_deg,eye_pitch_deg,gaze_pitch_deg,eyelid_closure,target_index
 import argparse
 import os
 import sys
+import time
 
 import grpc
 from google.protobuf import json_format
@@ -153,7 +162,8 @@ def parse_args(argv):
     parser.add_argument("--start-frame", type=int, default=None,
                         help="first frame, 0-based, < N")
     parser.add_argument("--deadline", type=float, default=30.0,
-                        help="deadline of the call, seconds, > 0")
+                        help="deadline of the call, seconds, > 0: the wait "
+                        "for a connection and the call together")
     parser.add_argument("--plan", action="store_true",
                         help="print the plan (text format) instead of frames")
     args = parser.parse_args(argv)
@@ -169,10 +179,29 @@ def parse_args(argv):
     return args
 
 
+class NotConnected(Exception):
+    """The channel did not connect within the deadline."""
+
+
+def wait_for_server(channel, target, deadline_s):
+    """Waits up to deadline_s for the channel to connect (gRPC reconnects
+    meanwhile with its own backoff); returns the seconds left of the
+    deadline, or raises NotConnected."""
+    start = time.monotonic()
+    try:
+        grpc.channel_ready_future(channel).result(timeout=deadline_s)
+    except grpc.FutureTimeoutError:
+        raise NotConnected("could not connect to %s within the deadline of "
+                           "%gs" % (target, deadline_s)) from None
+    # A call with no time left ends DEADLINE_EXCEEDED, as it should.
+    return max(deadline_s - (time.monotonic() - start), 1e-3)
+
+
 def stream_script(stub, script, deadline, out):
     """Writes every frame of every FrameChunk, the header with the first."""
     header_written = False
-    for chunk in stub.SynthesizeScript(script, timeout=deadline):
+    for chunk in stub.SynthesizeScript(script, timeout=deadline,
+                                       wait_for_ready=True):
         if not header_written:
             out.write(SCRIPT_HEADER + "\n")
             header_written = True
@@ -199,21 +228,27 @@ def main(argv=None):
     with grpc.insecure_channel(args.target) as channel:
         stub = headeye_pb2_grpc.HeadEyeServiceStub(channel)
         try:
+            left = wait_for_server(channel, args.target, args.deadline)
             if script is not None:
-                stream_script(stub, script, args.deadline, sys.stdout)
+                stream_script(stub, script, left, sys.stdout)
                 return 0
             if args.plan:
-                print(stub.Plan(request, timeout=args.deadline), end="")
+                print(stub.Plan(request, timeout=left, wait_for_ready=True),
+                      end="")
                 return 0
             out = sys.stdout
             # The header goes with the first frame, so a call rejected up
             # front prints nothing but its error.
             header_written = False
-            for frame in stub.Synthesize(request, timeout=args.deadline):
+            for frame in stub.Synthesize(request, timeout=left,
+                                         wait_for_ready=True):
                 if not header_written:
                     out.write(HEADER + "\n")
                     header_written = True
                 out.write(frame_row(frame) + "\n")
+        except NotConnected as error:
+            print("headeye_client: UNAVAILABLE: %s" % error, file=sys.stderr)
+            return 1
         except BrokenPipeError:
             return 1  # The reader went away (e.g. `| head`).
         except grpc.RpcError as error:

@@ -5,8 +5,9 @@
 // @grpc/proto-loader from tools/node_modules, the .proto loaded at run time)
 // against the real headeye-server on a free loopback port: its CSV is the
 // model's frames exactly, written as the CLI writes numbers; its plan, its
-// errors and its argument checks; and its number formatting against the
-// CLI's std::to_chars over special and random doubles.
+// errors, its wait for a server that comes up late and its argument checks; and
+// its number formatting against the CLI's std::to_chars over special and random
+// doubles.
 
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -230,12 +232,47 @@ TEST_F(NodeClientTest, ReportsTheServersErrorWithItsCode) {
   EXPECT_THAT(start.stderr_text, HasSubstr("N = 121"));
   EXPECT_THAT(start.stdout_text, IsEmpty());
 
-  // Nothing listens on port 1 of the loopback address.
+  // Nothing listens on port 1 of the loopback address: the client waits
+  // its deadline for a connection, then says so on one line.
   const SubprocessResult down =
       RunClient({"--target", "127.0.0.1:1", "--angle", "10", "--display-time",
-                 "1", "--fps", "30", "--deadline", "5"});
+                 "1", "--fps", "30", "--deadline", "1"});
   EXPECT_EQ(down.exit_code, 1) << down.Describe();
-  EXPECT_THAT(down.stderr_text, StartsWith("headeye_client: UNAVAILABLE: "));
+  EXPECT_EQ(down.stderr_text,
+            "headeye_client: UNAVAILABLE: could not connect to 127.0.0.1:1 "
+            "within the deadline of 1s\n");
+}
+
+// A server that comes up after the client started is waited for (within
+// --deadline): the same CSV as the CLI's.
+TEST_F(NodeClientTest, WaitsForAServerThatComesUpLate) {
+  int port = 0;
+  {
+    ServerProcess probe;
+    ASSERT_TRUE(probe.Start());
+    port = probe.port();
+  }
+  const std::vector<std::string> request = {
+      "--angle", "55", "--display-time", "2", "--fps", "60", "--mode", "paper"};
+  std::vector<std::string> argv = {node_, HEADEYE_NODE_CLIENT, "--target",
+                                   "127.0.0.1:" + std::to_string(port)};
+  argv.insert(argv.end(), request.begin(), request.end());
+  SubprocessOptions options;
+  options.env["NODE_PATH"] = HEADEYE_NODE_MODULES;
+  options.unset = {"HEADEYE_PROTO_DIR"};
+  Subprocess client;
+  ASSERT_TRUE(client.Start(argv, options)) << client.spawn_error();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ServerProcess late;
+  ASSERT_TRUE(late.Start({}, port));
+  const SubprocessResult result = client.Wait(std::chrono::seconds(30));
+  ASSERT_TRUE(result.ok()) << result.Describe();
+  std::vector<std::string> local = {"synth", "--local"};
+  local.insert(local.end(), request.begin(), request.end());
+  const SubprocessResult cli = RunHeadeye(local);
+  ASSERT_TRUE(cli.ok()) << cli.Describe();
+  EXPECT_TRUE(result.stdout_text == cli.stdout_text)
+      << "the Node client's CSV differs from the CLI's";
 }
 
 TEST_F(NodeClientTest, RejectsBadArgumentsWithExitStatusTwo) {
