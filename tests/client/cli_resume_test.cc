@@ -97,10 +97,9 @@ std::string ScriptJson(double fps, double end_time_s,
 
 // The headeye CLI with its stdout going into a FIFO that the test reads at
 // its own pace: while the test does not read, the CLI blocks on its write
-// and HTTP/2 flow control holds the server's stream mid-clip (what the pipe
-// and the client's buffers hold meanwhile: about 0.35 MB of a Synthesize
-// stream's CSV on a fresh connection, a few MB once the flow-control
-// window has grown).
+// and HTTP/2 flow control holds the server's stream mid-clip, once the
+// client's buffers are full (they can take a whole Synthesize clip; see
+// ServerDownMidStreamTest).
 class FifoCli {
  public:
   ~FifoCli() {
@@ -345,8 +344,8 @@ INSTANTIATE_TEST_SUITE_P(Delays, ServerDownAtStartTest,
 // it had and meets the broken stream while nothing listens.
 //
 // The client takes in what HTTP/2 flow control lets the server send while
-// the test does not read: a whole 60-s Synthesize clip (2.2 MB on the
-// wire) within about 0.2 s of a call's start, some 60000 frames of a
+// the test does not read: a whole 60-s Synthesize clip at 1000 fps within
+// about 0.2 s of a call's start, some 60000 frames of a
 // script's. So the synth stream is killed as soon as the test has read
 // 100 kB (the gauge checks that the server is still sending), and the script
 // is 120 s long.
