@@ -22,6 +22,7 @@
 #include "headeye/model/numbers.h"
 #include "headeye/model/script.h"
 #include "proto/wire.h"
+#include "server/reactor_annotations.h"
 #include "server/service.h"
 #include "spdlog/spdlog.h"
 
@@ -100,6 +101,7 @@ class HeadEyeServiceImpl::ScriptStream final
     if (const std::string field = InvalidField(status); !field.empty()) {
       context_->AddTrailingMetadata(wire::kFieldMetadataKey, field);
     }
+    HEADEYE_OPERATION_START(this);
     Finish(wire::ToGrpcStatus(status));
   }
 
@@ -111,20 +113,24 @@ class HeadEyeServiceImpl::ScriptStream final
     first_ = start_frame;
     next_ = start_frame;
     frames_.resize(std::min(frames_per_chunk, plan_.frame_count - start_frame));
+    HEADEYE_OPERATION_START(this);
     StartSendInitialMetadata();
   }
 
   void OnSendInitialMetadataDone(bool ok) override {
+    HEADEYE_REACTION_BEGIN(this);
     if (!ok) return EndEarly();
     WriteNext();
   }
 
   void OnWriteDone(bool ok) override {
+    HEADEYE_REACTION_BEGIN(this);
     if (!ok) return EndEarly();
     WriteNext();
   }
 
   void OnDone() override {
+    HEADEYE_REACTION_BEGIN(this);
     const uint32_t generated = next_ - first_;
     const double seconds = SecondsSince(start_time_);
     const std::string code(absl::StatusCodeToString(outcome_.code()));
@@ -190,7 +196,10 @@ class HeadEyeServiceImpl::ScriptStream final
     grpc::Slice encoded = slice.sub(0, length);
     buffer_ = grpc::ByteBuffer(&encoded, 1);
     service_->metrics_.FramesSent(count, buffer_.Length());
-    if (next_ == plan_.frame_count) {
+    // Nothing of the stream is touched once the write has started.
+    const bool last = next_ == plan_.frame_count;
+    HEADEYE_OPERATION_START(this);
+    if (last) {
       StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
     } else {
       StartWrite(&buffer_, grpc::WriteOptions().set_buffer_hint());
@@ -201,7 +210,9 @@ class HeadEyeServiceImpl::ScriptStream final
     outcome_ = service_->WhyCut(context_, connection_first_seen_);
     ended_by_ =
         outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
-    Finish(wire::ToGrpcStatus(outcome_));
+    const grpc::Status status = wire::ToGrpcStatus(outcome_);
+    HEADEYE_OPERATION_START(this);
+    Finish(status);
   }
 
   HeadEyeServiceImpl* const service_;

@@ -17,24 +17,8 @@
 #include "headeye/model/numbers.h"
 #include "headeye/model/plan.h"
 #include "proto/wire.h"
+#include "server/reactor_annotations.h"
 #include "spdlog/spdlog.h"
-
-// gRPC runs a reactor's reactions one after another, possibly on different
-// threads, and orders them through its completion queue. Debian's gRPC is
-// not built with ThreadSanitizer, so TSan cannot see that ordering and
-// would report every member a reaction touches. Under TSan the stream tells
-// it about the hand-off itself: a release before each operation it starts,
-// an acquire at the top of each reaction. A member touched outside that
-// chain is still reported.
-#if defined(__SANITIZE_THREAD__)
-extern "C" void __tsan_acquire(void* addr);
-extern "C" void __tsan_release(void* addr);
-#define HEADEYE_REACTION_BEGIN(p) __tsan_acquire(p)
-#define HEADEYE_OPERATION_START(p) __tsan_release(p)
-#else
-#define HEADEYE_REACTION_BEGIN(p) (void)(p)
-#define HEADEYE_OPERATION_START(p) (void)(p)
-#endif
 
 namespace headeye::server {
 namespace {
@@ -228,7 +212,9 @@ class HeadEyeServiceImpl::FrameStream final
     outcome_ = service_->WhyCut(context_, connection_first_seen_);
     ended_by_ =
         outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
-    Finish(wire::ToGrpcStatus(outcome_));
+    const grpc::Status status = wire::ToGrpcStatus(outcome_);
+    HEADEYE_OPERATION_START(this);
+    Finish(status);
   }
 
   HeadEyeServiceImpl* const service_;

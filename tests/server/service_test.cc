@@ -459,11 +459,12 @@ TEST(ServiceCancelTest, DeadlineExceededStopsTheServersGeneration) {
   args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
   auto stub = v1::HeadEyeService::NewStub(server.NewChannel(args));
   grpc::ClientContext context;
-  context.set_deadline(In(milliseconds(300)));
+  const int scale = TestTimeScale();
+  context.set_deadline(In(milliseconds(300 * scale)));
   auto reader = stub->Synthesize(&context, MakeRequest(-55, 60, 1000));
   v1::HeadEyeFrame frame;
   ASSERT_TRUE(reader->Read(&frame));
-  std::this_thread::sleep_for(milliseconds(600));  // Past the deadline.
+  std::this_thread::sleep_for(milliseconds(600 * scale));  // Past it.
   while (reader->Read(&frame)) {
   }
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);

@@ -30,14 +30,18 @@ constexpr int kStreams = 3;
 constexpr uint32_t kFrames = 60001;  // 60 s at 1000 fps.
 
 TEST(ShutdownTest, SigtermLetsInFlightStreamsCompleteAndExitsZero) {
+  // 3 s in a release build: enough for the streams' remaining frames.
+  const int scale = TestTimeScale();
+  const milliseconds grace(3000 * scale);
   ServerProcess server;
-  ASSERT_TRUE(server.Start({"--shutdown_grace=3s"}));
+  ASSERT_TRUE(server.Start(
+      {"--shutdown_grace=" + std::to_string(grace.count()) + "ms"}));
 
   // A Watch stream sees the health change as it happens. It never ends on
   // its own, so it also stands for a call that outlives the grace.
   auto health = grpc::health::v1::Health::NewStub(server.NewChannel());
   grpc::ClientContext watch_context;
-  watch_context.set_deadline(In(milliseconds(30000)));
+  watch_context.set_deadline(In(grace + milliseconds(27000)));
   grpc::health::v1::HealthCheckRequest watch_request;
   auto watch = health->Watch(&watch_context, watch_request);
   HealthResponse update;
@@ -57,7 +61,7 @@ TEST(ShutdownTest, SigtermLetsInFlightStreamsCompleteAndExitsZero) {
       args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
       auto stub = v1::HeadEyeService::NewStub(server.NewChannel(args));
       grpc::ClientContext context;
-      context.set_deadline(In(milliseconds(30000)));
+      context.set_deadline(In(grace + milliseconds(27000)));
       auto reader = stub->Synthesize(&context, MakeRequest(20.0 * c, 60, 1000));
       v1::HeadEyeFrame frame;
       while (reader->Read(&frame)) {
@@ -129,11 +133,11 @@ TEST(ShutdownTest, SigtermLetsInFlightStreamsCompleteAndExitsZero) {
   while (watch->Read(&update)) {
   }
   EXPECT_FALSE(watch->Finish().ok());
-  const SubprocessResult exit = server.Stop(0, milliseconds(10000));
+  const SubprocessResult exit = server.Stop(0, grace + milliseconds(7000));
   EXPECT_TRUE(exit.ok()) << exit.Describe();
   const auto took = std::chrono::steady_clock::now() - signal_time;
-  EXPECT_GE(took, milliseconds(2500)) << "the grace was not honoured";
-  EXPECT_LT(took, milliseconds(8000)) << "the grace was exceeded";
+  EXPECT_GE(took, grace - milliseconds(500)) << "the grace was not honoured";
+  EXPECT_LT(took, grace + milliseconds(5000)) << "the grace was exceeded";
   EXPECT_THAT(exit.stderr_text, HasSubstr("stopped in"));
 }
 

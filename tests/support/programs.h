@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <thread>
@@ -34,6 +35,17 @@
 #endif
 
 namespace headeye::testing {
+
+// How much slower than a release build the binaries under test run: 1, or
+// HEADEYE_TEST_TIME_SCALE (an integer >= 1) where the sanitizer test
+// presets set it. Tests whose assertion is about a duration the server
+// must keep to (a shutdown grace that streams finish within) scale that
+// duration by it rather than fail on the sanitizers' slowdown.
+inline int TestTimeScale() {
+  const char* text = std::getenv("HEADEYE_TEST_TIME_SCALE");
+  const int scale = text != nullptr ? std::atoi(text) : 1;
+  return std::max(scale, 1);
+}
 
 inline constexpr char kServerPath[] = HEADEYE_SERVER_PATH;
 inline constexpr char kCliPath[] = HEADEYE_CLI_PATH;
@@ -109,13 +121,26 @@ class ServerProcess {
   Subprocess& process() { return *process_; }
   std::string Log() { return process_ ? process_->StderrSoFar() : ""; }
 
-  // Sends `signal` and waits for the exit; returns how it ended.
+  // Sends `signal` and waits for the exit; returns how it ended. A
+  // sanitizer report in the server's stderr (a sanitized build stops the
+  // server at the first) is a test failure here, with the report, rather
+  // than only a call that fails somewhere else without saying why.
   SubprocessResult Stop(int signal, std::chrono::milliseconds timeout =
                                         std::chrono::milliseconds(30000)) {
     if (!process_) return {};
     process_->Kill(signal);
     SubprocessResult result = process_->Wait(timeout);
     process_.reset();
+    for (const char* report :
+         {"WARNING: ThreadSanitizer", "ERROR: AddressSanitizer",
+          "ERROR: LeakSanitizer", ": runtime error: "}) {
+      if (result.stderr_text.find(report) != std::string::npos) {
+        ADD_FAILURE() << "headeye-server reported \"" << report
+                      << "\"; its stderr:\n"
+                      << result.stderr_text;
+        break;
+      }
+    }
     return result;
   }
 
