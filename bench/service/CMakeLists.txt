@@ -5,6 +5,7 @@ find_package(gRPC CONFIG REQUIRED)
 add_executable(headeye_service_bench service_bench.cc)
 target_include_directories(headeye_service_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(headeye_service_bench PRIVATE headeye::wire headeye::model headeye_common
+  headeye_bench_support
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage absl::strings
   absl::str_format absl::time)
 target_compile_definitions(headeye_service_bench PRIVATE

@@ -29,12 +29,9 @@
 // The servers run as children so their CPU time is theirs alone; the floor
 // child is this binary started with --serve_floor.
 
-#include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,11 +39,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -59,6 +54,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "bench/support/server_child.h"
 #include "common/atomic_file.h"
 #include "common/flag_names.h"
 #include "grpcpp/grpcpp.h"
@@ -307,57 +303,6 @@ bool PinTo(pid_t pid, int cpu) {
   return sched_setaffinity(pid, sizeof set, &set) == 0;
 }
 
-// A server child process and the port it bound.
-class ServerChild {
- public:
-  ~ServerChild() { Stop(); }
-
-  bool Start(std::vector<std::string> argv, const std::string& port_file) {
-    std::remove(port_file.c_str());
-    std::vector<char*> args;
-    for (std::string& a : argv) args.push_back(a.data());
-    args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) !=
-        0) {
-      return false;
-    }
-    for (int i = 0; i < 2000; ++i) {
-      std::ifstream in(port_file);
-      if (in >> port_) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
-  pid_t pid() const { return pid_; }
-  int port() const { return port_; }
-
-  // User + system CPU time so far, seconds (/proc/PID/stat fields 14, 15).
-  double CpuSeconds() const {
-    std::ifstream in(absl::StrCat("/proc/", pid_, "/stat"));
-    std::string text((std::istreambuf_iterator<char>(in)),
-                     std::istreambuf_iterator<char>());
-    const size_t close = text.rfind(')');
-    if (close == std::string::npos) return 0;
-    std::vector<std::string> fields =
-        absl::StrSplit(text.substr(close + 2), ' ');
-    // fields[0] is field 3 (state): utime is field 14, stime field 15.
-    const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
-    return (std::stod(fields[11]) + std::stod(fields[12])) / ticks;
-  }
-
-  void Stop() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
-
 double Percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0;
   std::sort(values.begin(), values.end());
@@ -602,11 +547,9 @@ absl::StatusOr<TargetResult> RunTarget(const std::string& name,
   // thread it starts inherits it in turn: spawn from CPU 1, come back.
   const bool pin = absl::GetFlag(FLAGS_pin);
   if (pin) PinTo(0, 1);
-  const bool started = server.Start(argv, port_file);
+  const absl::Status started = server.Start(argv, port_file);
   if (pin) PinTo(0, 0);
-  if (!started) {
-    return absl::UnavailableError(absl::StrCat("cannot start ", argv[0]));
-  }
+  if (!started.ok()) return started;
   std::remove(port_file.c_str());
 
   std::vector<std::unique_ptr<v1::HeadEyeService::Stub>> stubs;
@@ -647,7 +590,7 @@ absl::StatusOr<TargetResult> RunTarget(const std::string& name,
     result.last_us.push_back(s.last_us);
   }
   result.streams = result.first_us.size();
-  server.Stop();
+  server.Stop().IgnoreError();
   return result;
 }
 
