@@ -1,7 +1,7 @@
 # The test suites, one directory per source directory (model, proto, server,
-# client, export, plot, examples, deploy, package) plus support, the shared
-# test library: tolerance helpers, temporary directories, the subprocess
-# runner and the one headeye-server launcher.
+# client, export, plot, examples, deploy, package, bench) plus support, the
+# shared test library: tolerance helpers, temporary directories, the
+# subprocess runner and the one headeye-server launcher.
 find_package(gRPC CONFIG REQUIRED)
 include(GoogleTest)
 
@@ -50,3 +50,6 @@ add_subdirectory(examples)
 add_subdirectory(deploy)
 add_subdirectory(package)
 add_subdirectory(calibration)
+if(HEADEYE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

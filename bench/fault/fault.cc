@@ -846,10 +846,11 @@ absl::Status Runner::StartServer(int port) {
   argv.insert(argv.end(), options_.server_args.begin(),
               options_.server_args.end());
   absl::Status started;
-  // The port may still be held for a moment after a kill.
-  for (int attempt = 0; attempt < 50; ++attempt) {
+  // On a restart the port may still be held for a moment after a kill.
+  const int attempts = port == 0 ? 1 : 50;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
     started = server_.Start(argv, port_file_, log_file_);
-    if (started.ok()) break;
+    if (started.ok() || attempt + 1 == attempts) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   if (!started.ok()) return started;
