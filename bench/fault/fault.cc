@@ -432,7 +432,6 @@ class Slot {
 
  private:
   void StartCall();
-  void EndJob();
 
   Runner* const runner_;
   const int id_;
@@ -780,7 +779,7 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
       (start.settling && frames == 0 && code == grpc::StatusCode::UNAVAILABLE);
   if (job.broken) {
     runner_->JobEnded(job, false, false, code);
-    EndJob();
+    NextJob();
     return;
   }
   if (status.ok()) {
@@ -795,7 +794,7 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
     } else {
       runner_->JobEnded(job, true, false, code);
     }
-    EndJob();
+    NextJob();
     return;
   }
   // A resumed call told start_frame >= N: every frame had come, only the
@@ -803,7 +802,7 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
   if (code == grpc::StatusCode::OUT_OF_RANGE && job.calls > 1 &&
       start.start_frame == job.frame_count && job.next == job.frame_count) {
     runner_->JobEnded(job, true, false, code);
-    EndJob();
+    NextJob();
     return;
   }
   const bool clean = code == grpc::StatusCode::UNAVAILABLE ||
@@ -812,7 +811,7 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
     runner_->CallCutByFault(start, status, frames);
     if (!runner_->ServerComesBack()) {
       runner_->JobEnded(job, false, true, code);
-      EndJob();
+      NextJob();
       return;
     }
     if (++job.retries <= kMaxRetries) {
@@ -833,10 +832,8 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
                                 fault ? " (during a fault)" : "", "; ",
                                 runner_->Describe(*this)));
   runner_->JobEnded(job, false, false, code);
-  EndJob();
+  NextJob();
 }
-
-void Slot::EndJob() { NextJob(); }
 
 absl::Status Runner::StartServer(int port) {
   std::vector<std::string> argv = {
@@ -905,6 +902,9 @@ void Runner::InjectFault(int k) {
     std::lock_guard<std::mutex> lock(life_mu_);
     pid_ = 0;  // No more samples of this process.
   }
+  // Without a restart nothing new is started from now on: the jobs the
+  // fault cuts end there.
+  if (!options_.restart) accepting_ = false;
   int in_flight, in_flight_slow;
   {
     std::lock_guard<std::mutex> lock(fault_mu_);
