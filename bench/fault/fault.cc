@@ -92,6 +92,16 @@ double Seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+// The 1-minute load average, or 0 when /proc/loadavg cannot be read.
+double LoadAverage() {
+  double load = 0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = 0;
+    std::fclose(f);
+  }
+  return load;
+}
+
 double SelfCpuSeconds() {
   rusage usage;
   getrusage(RUSAGE_SELF, &usage);
@@ -860,6 +870,12 @@ absl::Status Runner::StartServer(int port) {
 }
 
 void Runner::Sample() {
+  {
+    const double load = LoadAverage();
+    std::lock_guard<std::mutex> lock(stats_mu_);
+    report_.load_max = std::max(report_.load_max, load);
+    report_.load_end = load;
+  }
   pid_t pid;
   {
     std::lock_guard<std::mutex> lock(life_mu_);
@@ -984,6 +1000,7 @@ void Runner::Progress(double t_s) {
 
 absl::StatusOr<FaultReport> Runner::Run() {
   run_start_ = Clock::now();
+  report_.load_start = LoadAverage();
   const bool own = options_.target.empty();
   std::string target = options_.target;
   if (own) {
@@ -1244,6 +1261,10 @@ std::string FormatReport(const FaultOptions& o, const FaultReport& r) {
         r.lives.size(), r.lives.size() == 1 ? "" : "es", r.server_cpu_s,
         r.wall_s > 0 ? 100 * r.server_cpu_s / r.wall_s : 0, r.client_cpu_s);
   }
+  absl::StrAppendFormat(&out,
+                        "machine: load average %.2f at the start, %.2f at "
+                        "most, %.2f at the end (this run's own included)\n",
+                        r.load_start, r.load_max, r.load_end);
   auto mib = [](const ProcessSample& s) { return s.memory.rss_kib / 1024.0; };
   for (size_t i = 0; i < r.lives.size(); ++i) {
     const ServerLife& life = r.lives[i];

@@ -158,6 +158,10 @@ struct FaultReport {
   uint64_t duplicated = 0;
   // The server.
   double server_cpu_s = 0;
+  // The machine's 1-minute load average (/proc/loadavg) at the start, its
+  // highest in the per-second samples, and at the end: the load includes
+  // this run's own.
+  double load_start = 0, load_max = 0, load_end = 0;
   double client_cpu_s = 0;  // This process's, for the load (the machine is
                             // shared with it).
   std::vector<ServerLife> lives;
