@@ -198,9 +198,12 @@ double RandomFps(std::mt19937_64& rng) {
   return Pick(rng, {24.0, 29.97, 30.0, 60.0, 90.0, 120.0, 240.0, 1000.0});
 }
 
-uint32_t RandomStartFrame(std::mt19937_64& rng, uint32_t frame_count) {
-  if (frame_count < 2 || !Chance(rng, 0.1)) return 0;
-  return std::uniform_int_distribution<uint32_t>(0, frame_count - 1)(rng);
+// 0, or a tenth of the time a frame that leaves at least `min_left` (>= 1).
+uint32_t RandomStartFrame(std::mt19937_64& rng, uint32_t frame_count,
+                          uint32_t min_left) {
+  if (frame_count <= min_left || !Chance(rng, 0.1)) return 0;
+  return std::uniform_int_distribution<uint32_t>(0,
+                                                 frame_count - min_left)(rng);
 }
 
 }  // namespace
@@ -253,6 +256,12 @@ absl::Status ValidateFaultOptions(const FaultOptions& o) {
     return bad(
         "slow_clip_s must be in (0, 3600] with slow_fps * slow_clip_s "
         ">= 100 frames");
+  }
+  if (o.slow_min_frames > 4000 ||
+      o.slow_min_frames > o.slow_fps * o.slow_clip_s) {
+    return bad(
+        "slow_min_frames must be in [0, 4000] and at most slow_fps * "
+        "slow_clip_s");
   }
   if (o.fault != Fault::kNone && (o.fault_count < 1 || o.fault_count > 1000)) {
     return bad("fault_count must be in [1, 1000]");
@@ -310,7 +319,8 @@ absl::Status CompareFrame(const Frame& expected, const v1::HeadEyeFrame& got) {
   return absl::OkStatus();
 }
 
-v1::GazeRequest RandomRequest(std::mt19937_64& rng, uint32_t max_frames) {
+v1::GazeRequest RandomRequest(std::mt19937_64& rng, uint32_t min_frames,
+                              uint32_t max_frames) {
   for (;;) {
     v1::GazeRequest request;
     request.set_mode(RandomMode(rng));
@@ -324,13 +334,18 @@ v1::GazeRequest RandomRequest(std::mt19937_64& rng, uint32_t max_frames) {
     absl::StatusOr<GazeRequest> model = wire::RequestFromProto(request);
     if (!model.ok()) continue;
     absl::StatusOr<GazePlan> plan = MakeGazePlan(*model);
-    if (!plan.ok() || plan->frame_count > max_frames) continue;
-    request.set_start_frame(RandomStartFrame(rng, plan->frame_count));
+    if (!plan.ok() || plan->frame_count > max_frames ||
+        plan->frame_count < min_frames) {
+      continue;
+    }
+    request.set_start_frame(RandomStartFrame(
+        rng, plan->frame_count, std::max<uint32_t>(min_frames, 1)));
     return request;
   }
 }
 
-v1::GazeScript RandomScript(std::mt19937_64& rng, uint32_t max_frames) {
+v1::GazeScript RandomScript(std::mt19937_64& rng, uint32_t min_frames,
+                            uint32_t max_frames) {
   for (;;) {
     v1::GazeScript script;
     const int targets = std::uniform_int_distribution<int>(1, 6)(rng);
@@ -371,8 +386,12 @@ v1::GazeScript RandomScript(std::mt19937_64& rng, uint32_t max_frames) {
         wire::ScriptFromProto(script, DefaultModelTables());
     if (!model.ok()) continue;
     absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(*model);
-    if (!plan.ok() || plan->frame_count > max_frames) continue;
-    script.set_start_frame(RandomStartFrame(rng, plan->frame_count));
+    if (!plan.ok() || plan->frame_count > max_frames ||
+        plan->frame_count < min_frames) {
+      continue;
+    }
+    script.set_start_frame(RandomStartFrame(rng, plan->frame_count,
+                                            std::max<uint32_t>(min_frames, 1)));
     return script;
   }
 }
@@ -524,6 +543,7 @@ class Runner {
       }
     } else if (static_cast<size_t>(start.epoch) < report_.faults.size()) {
       ++report_.faults[start.epoch].cut[code];
+      if (start.slow) ++report_.faults[start.epoch].cut_slow;
       report_.fault_messages.emplace("cut " + CodeName(code),
                                      status.error_message());
     }
@@ -708,15 +728,16 @@ void Slot::NextJob() {
   const uint32_t max_frames =
       slow_ ? static_cast<uint32_t>(options.slow_fps * options.slow_clip_s)
             : kMaxScriptFrames;
+  const uint32_t min_frames = slow_ ? options.slow_min_frames : 0;
   job->is_script = Chance(rng_, options.script_fraction);
   if (job->is_script) {
-    job->script = RandomScript(rng_, max_frames);
+    job->script = RandomScript(rng_, min_frames, max_frames);
     job->script_plan = *MakeScriptPlan(
         *wire::ScriptFromProto(job->script, DefaultModelTables()));
     job->frame_count = job->script_plan.frame_count;
     job->next = job->script.start_frame();
   } else {
-    job->request = RandomRequest(rng_, max_frames);
+    job->request = RandomRequest(rng_, min_frames, max_frames);
     job->plan = *MakeGazePlan(*wire::RequestFromProto(job->request));
     job->frame_count = job->plan.frame_count;
     job->next = job->request.start_frame();
@@ -1244,11 +1265,11 @@ std::string FormatReport(const FaultOptions& o, const FaultReport& r) {
     absl::StrAppendFormat(
         &out,
         "fault %d %s at %.1f s: %d calls in flight (%d slow), %d of them "
-        "completed, %d cut (%s); %d calls refused while it was down (%s); %s "
-        "after %.0f ms%s\n",
+        "completed, %d cut (%d slow; %s); %d calls refused while it was down "
+        "(%s); %s after %.0f ms%s\n",
         k + 1, FaultName(e.fault), e.at_s, e.in_flight, e.in_flight_slow,
-        e.completed, cut, FormatCodes(e.cut), refused, FormatCodes(e.refused),
-        DescribeExit(e.exit), 1000 * e.stop_s,
+        e.completed, cut, e.cut_slow, FormatCodes(e.cut), refused,
+        FormatCodes(e.refused), DescribeExit(e.exit), 1000 * e.stop_s,
         e.restarted ? absl::StrFormat(", serving again %.0f ms later",
                                       1000 * e.restart_s)
                     : "");

@@ -72,9 +72,14 @@ struct FaultOptions {
   double slow_fraction = 0.25;
   // A slow reader takes at most slow_fps frames per second (> 0), and its
   // clips have at most slow_fps * slow_clip_s frames, so one lasts at most
-  // slow_clip_s (> 0) plus the server's time.
+  // slow_clip_s (> 0) plus the server's time, and at least slow_min_frames
+  // from their start_frame, in [0, 4000] and at most the former: 2000
+  // frames are 90-160 KB on the wire (45-80 bytes a frame), more than
+  // gRPC's initial 64 KiB stream window, so the server cannot send a slow
+  // clip whole and flow control holds the rest.
   double slow_fps = 2000;
   double slow_clip_s = 4;
+  uint32_t slow_min_frames = 2000;
 
   // `fault_count` faults (>= 1 when fault is not kNone) evenly spaced over
   // the duration: fault k at duration * (k + 1) / (fault_count + 1). With
@@ -123,7 +128,8 @@ struct FaultEvent {
   int in_flight = 0;           // Calls in flight when the signal was sent,
   int in_flight_slow = 0;      // of them slow readers.
   int completed = 0;           // Of those, the ones that still ended OK.
-  std::map<int, int> cut;      // The others, by gRPC status code.
+  std::map<int, int> cut;      // The others, by gRPC status code,
+  int cut_slow = 0;            // of them slow readers.
   std::map<int, int> refused;  // Calls started while it was down, by code.
   double stop_s = 0;           // Signal to exit.
   bool restarted = false;
@@ -194,10 +200,13 @@ absl::Status CompareFrame(const Frame& expected, const v1::HeadEyeFrame& got);
 
 // A random valid request in a random mode (each a third of the time), with
 // a random start_frame a tenth of the time, of at most max_frames frames
-// from its start_frame (>= 100).
-v1::GazeRequest RandomRequest(std::mt19937_64& rng, uint32_t max_frames);
+// (>= 100) and at least min_frames (<= 4000, <= max_frames) from its
+// start_frame.
+v1::GazeRequest RandomRequest(std::mt19937_64& rng, uint32_t min_frames,
+                              uint32_t max_frames);
 // A random valid gaze script of 1 to 6 targets, same.
-v1::GazeScript RandomScript(std::mt19937_64& rng, uint32_t max_frames);
+v1::GazeScript RandomScript(std::mt19937_64& rng, uint32_t min_frames,
+                            uint32_t max_frames);
 
 }  // namespace headeye::bench
 

@@ -45,6 +45,9 @@ ABSL_FLAG(double, slow_fps, 2000,
           "A slow stream reads at most this many frames per second.");
 ABSL_FLAG(double, slow_clip_s, 4,
           "A slow stream's clips have at most slow_fps * this frames.");
+ABSL_FLAG(uint32_t, slow_min_frames, 2000,
+          "A slow stream's clips have at least this many frames, [0, 4000]: "
+          "more than gRPC's initial 64 KiB window holds.");
 ABSL_FLAG(std::string, fault, "none", "none, sigterm or sigkill.");
 ABSL_FLAG(int, faults, 1,
           "How many faults, evenly spaced over --duration, >= 1.");
@@ -89,6 +92,7 @@ int main(int argc, char** argv) {
   options.slow_fraction = absl::GetFlag(FLAGS_slow_fraction);
   options.slow_fps = absl::GetFlag(FLAGS_slow_fps);
   options.slow_clip_s = absl::GetFlag(FLAGS_slow_clip_s);
+  options.slow_min_frames = absl::GetFlag(FLAGS_slow_min_frames);
   absl::StatusOr<headeye::bench::Fault> fault =
       headeye::bench::ParseFault(absl::GetFlag(FLAGS_fault));
   if (!fault.ok()) {

@@ -78,6 +78,18 @@ TEST(FaultOptionsTest, EveryUnusableOptionIsNamed) {
       {"slow_fraction < 0", [](FaultOptions& o) { o.slow_fraction = -0.1; },
        "slow_fraction"},
       {"slow_fps 0", [](FaultOptions& o) { o.slow_fps = 0; }, "slow_fps"},
+      {"slow_min_frames over 4000",
+       [](FaultOptions& o) {
+         o.slow_clip_s = 10;
+         o.slow_min_frames = 4001;
+       },
+       "slow_min_frames"},
+      {"slow_min_frames over the longest slow clip",
+       [](FaultOptions& o) {
+         o.slow_fps = 100;
+         o.slow_clip_s = 5;
+       },
+       "slow_min_frames"},
       {"slow clips under 100 frames",
        [](FaultOptions& o) {
          o.slow_fps = 10;
@@ -214,12 +226,14 @@ TEST(RandomJobsTest, RequestsAreValidInEveryModeWithinTheFrameCap) {
   int resumed = 0;
   for (int i = 0; i < 3000; ++i) {
     const uint32_t cap = i % 2 == 0 ? 8000 : kMaxScriptFrames;
-    const v1::GazeRequest request = RandomRequest(rng, cap);
+    const uint32_t least = i % 3 == 0 ? 2000 : 0;
+    const v1::GazeRequest request = RandomRequest(rng, least, cap);
     absl::StatusOr<GazeRequest> model = wire::RequestFromProto(request);
     ASSERT_TRUE(model.ok()) << model.status() << request.ShortDebugString();
     absl::StatusOr<GazePlan> plan = MakeGazePlan(*model);
     ASSERT_TRUE(plan.ok()) << plan.status();
     EXPECT_LE(plan->frame_count, cap);
+    EXPECT_GE(plan->frame_count - request.start_frame(), least);
     EXPECT_TRUE(CheckStartFrame(*plan, request.start_frame()).ok());
     modes.insert(request.mode());
     if (request.start_frame() > 0) ++resumed;
@@ -236,13 +250,15 @@ TEST(RandomJobsTest, ScriptsAreValidAndVaried) {
   std::set<int> modes, target_counts;
   int blinks = 0, chunked = 0, started_later = 0;
   for (int i = 0; i < 1000; ++i) {
-    const v1::GazeScript script = RandomScript(rng, 8000);
+    const uint32_t least = i % 3 == 0 ? 2000 : 0;
+    const v1::GazeScript script = RandomScript(rng, least, 8000);
     absl::StatusOr<GazeScript> model =
         wire::ScriptFromProto(script, DefaultModelTables());
     ASSERT_TRUE(model.ok()) << model.status() << script.ShortDebugString();
     absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(*model);
     ASSERT_TRUE(plan.ok()) << plan.status();
     EXPECT_LE(plan->frame_count, 8000u);
+    EXPECT_GE(plan->frame_count - script.start_frame(), least);
     EXPECT_TRUE(CheckScriptStartFrame(*plan, script.start_frame()).ok());
     modes.insert(script.mode());
     target_counts.insert(script.targets_size());
