@@ -461,6 +461,8 @@ class Slot {
 
  private:
   void StartCall();
+  // The next call of the job from its next frame, after the backoff.
+  void Resume();
 
   Runner* const runner_;
   const int id_;
@@ -567,6 +569,10 @@ class Runner {
       ++report_.failed;
       ++report_.failed_codes[code];
     }
+  }
+  void UnavailableOutsideFault() {
+    std::lock_guard<std::mutex> lock(stats_mu_);
+    ++report_.unavailable_outside_faults;
   }
   void FramesLost(uint64_t n) {
     std::lock_guard<std::mutex> lock(stats_mu_);
@@ -838,23 +844,30 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
   }
   const bool clean = code == grpc::StatusCode::UNAVAILABLE ||
                      code == grpc::StatusCode::CANCELLED;
-  if (fault && clean && !runner_->cancelled()) {
+  const bool resumable = !runner_->cancelled() && job.retries < kMaxRetries;
+  if (fault && clean) {
     runner_->CallCutByFault(start, status, frames);
     if (!runner_->ServerComesBack()) {
       runner_->JobEnded(job, false, true, code);
       NextJob();
       return;
     }
-    if (++job.retries <= kMaxRetries) {
-      absl::Duration backoff = kInitialBackoff;
-      for (int r = 1; r < job.retries && backoff < kMaxBackoff; ++r) {
-        backoff *= 2;
-      }
-      backoff = std::min(backoff, kMaxBackoff);
-      runner_->scheduler().At(Clock::now() + absl::ToChronoNanoseconds(backoff),
-                              [this] { StartCall(); });
+    if (resumable) {
+      Resume();
       return;
     }
+  } else if (code == grpc::StatusCode::UNAVAILABLE && resumable) {
+    // No fault explains it, so the run fails; but a client of the library
+    // (client/remote.h) resumes an UNAVAILABLE stream, and so does this
+    // one, so that the frames after it are still checked for loss.
+    runner_->Problem("UNAVAILABLE outside a fault (resumed)",
+                     absl::StrCat("'", status.error_message(), "' after ",
+                                  frames, " frames from ", start.start_frame,
+                                  " of N = ", job.frame_count, "; ",
+                                  runner_->Describe(*this)));
+    runner_->UnavailableOutsideFault();
+    Resume();
+    return;
   }
   runner_->Problem(absl::StrCat("unexpected ", CodeName(code)),
                    absl::StrCat("'", status.error_message(), "' after ", frames,
@@ -864,6 +877,17 @@ void Slot::CallDone(const grpc::Status& status, const CallStart& start) {
                                 runner_->Describe(*this)));
   runner_->JobEnded(job, false, false, code);
   NextJob();
+}
+
+void Slot::Resume() {
+  ++job_->retries;
+  absl::Duration backoff = kInitialBackoff;
+  for (int r = 1; r < job_->retries && backoff < kMaxBackoff; ++r) {
+    backoff *= 2;
+  }
+  backoff = std::min(backoff, kMaxBackoff);
+  runner_->scheduler().At(Clock::now() + absl::ToChronoNanoseconds(backoff),
+                          [this] { StartCall(); });
 }
 
 absl::Status Runner::StartServer(int port) {
@@ -1247,6 +1271,12 @@ std::string FormatReport(const FaultOptions& o, const FaultReport& r) {
       "calls: %u (%u resumed at the next frame missing); ended by a "
       "fault: %s\n",
       r.calls, r.resumes, FormatCodes(r.fault_codes));
+  if (r.unavailable_outside_faults > 0) {
+    absl::StrAppendFormat(&out,
+                          "  and %u calls ended UNAVAILABLE outside any fault "
+                          "(resumed; see the problems)\n",
+                          r.unavailable_outside_faults);
+  }
   for (const auto& [kind, message] : r.fault_messages) {
     absl::StrAppendFormat(&out, "  first %s: %s\n", kind, message);
   }

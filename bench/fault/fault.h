@@ -153,6 +153,9 @@ struct FaultReport {
   // of each call a fault ended, by code.
   uint64_t calls = 0;
   uint64_t resumes = 0;
+  // Calls that ended UNAVAILABLE with no fault to explain it: resumed like
+  // the others (as the client library would), and a problem of the run.
+  uint64_t unavailable_outside_faults = 0;
   std::map<int, uint64_t> fault_codes;
   // The first message of each kind ("cut UNAVAILABLE", "refused
   // CANCELLED": cut in flight, or refused while the server was down).

@@ -301,7 +301,8 @@ TEST(RunFaultTest, SigkillAndRestartLosesAndDuplicatesNothing) {
         << code;
     ended_by_fault += n;
   }
-  EXPECT_EQ(report->resumes, ended_by_fault);
+  EXPECT_EQ(report->resumes,
+            ended_by_fault + report->unavailable_outside_faults);
   ASSERT_EQ(report->lives.size(), 2u);
   EXPECT_NE(report->lives[0].pid, report->lives[1].pid);
   EXPECT_TRUE(report->lives[1].exit.exited);  // The final SIGTERM: exit 0.
