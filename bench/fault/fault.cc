@@ -546,6 +546,7 @@ class Runner {
     } else if (static_cast<size_t>(start.epoch) < report_.faults.size()) {
       ++report_.faults[start.epoch].cut[code];
       if (start.slow) ++report_.faults[start.epoch].cut_slow;
+      if (frames == 0) ++report_.faults[start.epoch].cut_unstarted;
       report_.fault_messages.emplace("cut " + CodeName(code),
                                      status.error_message());
     }
@@ -1295,11 +1296,12 @@ std::string FormatReport(const FaultOptions& o, const FaultReport& r) {
     absl::StrAppendFormat(
         &out,
         "fault %d %s at %.1f s: %d calls in flight (%d slow), %d of them "
-        "completed, %d cut (%d slow; %s); %d calls refused while it was down "
+        "completed, %d cut (%d slow, %d before their first frame; %s); %d "
+        "calls refused while it was down "
         "(%s); %s after %.0f ms%s\n",
         k + 1, FaultName(e.fault), e.at_s, e.in_flight, e.in_flight_slow,
-        e.completed, cut, e.cut_slow, FormatCodes(e.cut), refused,
-        FormatCodes(e.refused), DescribeExit(e.exit), 1000 * e.stop_s,
+        e.completed, cut, e.cut_slow, e.cut_unstarted, FormatCodes(e.cut),
+        refused, FormatCodes(e.refused), DescribeExit(e.exit), 1000 * e.stop_s,
         e.restarted ? absl::StrFormat(", serving again %.0f ms later",
                                       1000 * e.restart_s)
                     : "");

@@ -129,7 +129,8 @@ struct FaultEvent {
   int in_flight_slow = 0;      // of them slow readers.
   int completed = 0;           // Of those, the ones that still ended OK.
   std::map<int, int> cut;      // The others, by gRPC status code,
-  int cut_slow = 0;            // of them slow readers.
+  int cut_slow = 0;            // of them slow readers,
+  int cut_unstarted = 0;       // and before their first frame.
   std::map<int, int> refused;  // Calls started while it was down, by code.
   double stop_s = 0;           // Signal to exit.
   bool restarted = false;
