@@ -500,8 +500,8 @@ class Runner {
     if (start.slow) --active_slow_calls_;
     return start.epoch != epoch_ || start.down || down_;
   }
-  // Whether a call that ended with `code` after a fault can be made again
-  // (the server is or will be back).
+  // Whether a call a fault ended can be made again: the server is started
+  // again after every fault.
   bool ServerComesBack() const { return options_.restart; }
 
   void CountFrame() { frames_checked_.fetch_add(1, std::memory_order_relaxed); }
