@@ -32,10 +32,28 @@ Deadline DeadlineAfter(absl::Duration d) {
 
 // The call's status as the model's kind of status: code, message on one
 // line (the CLI prints it on one stderr line), field payload.
+//
+// CANCELLED becomes UNAVAILABLE, and so is retried: this client cancels a
+// call only after its sink stopped reading (EndAttempt returns the sink's
+// status then, not the call's), so a CANCELLED the call returns was the
+// server's or the transport's doing. A server shutting down cancels the
+// calls that were just arriving (measured with headeye_fault: 8 of 48 in
+// flight at a SIGTERM), and a rolling restart must not fail them.
 absl::Status CallStatus(const grpc::Status& status,
                         const grpc::ClientContext& context) {
   absl::Status result =
       wire::FromGrpcStatus(status, context.GetServerTrailingMetadata());
+  if (result.code() == absl::StatusCode::kCancelled) {
+    absl::Status retryable = absl::UnavailableError(
+        absl::StrCat("the server or the connection cancelled the call (a "
+                     "server shutting down does): ",
+                     result.message()));
+    result.ForEachPayload(
+        [&retryable](absl::string_view url, const absl::Cord& p) {
+          retryable.SetPayload(url, p);
+        });
+    result = std::move(retryable);
+  }
   if (result.ok() || result.message().find('\n') == absl::string_view::npos) {
     return result;
   }

@@ -10,6 +10,7 @@
 
 #include "headeye/client/client.h"
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -18,12 +19,14 @@
 
 #include "client/retry_backoff.h"
 #include "gmock/gmock.h"
+#include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "headeye/client/remote.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
 #include "headeye/model/script.h"
+#include "headeye/v1/headeye.grpc.pb.h"
 #include "proto/wire.h"
 #include "server/server.h"
 #include "tests/support/tolerance.h"
@@ -266,6 +269,59 @@ TEST(RemoteClientTest, UnreachableServerIsUnavailableAfterBoundedRetries) {
   EXPECT_LT(took, milliseconds(3 * 400 + 60 + 120 + 2000));
   EXPECT_EQ(remote->Plan(SmallRequest()).status().code(),
             absl::StatusCode::kUnavailable);
+}
+
+// A server that cancels the first call (as one shutting down cancels the
+// calls that were just arriving) and serves the second: the client retries
+// the cancelled call; with no retries allowed it ends UNAVAILABLE saying
+// who cancelled.
+class CancelsFirstService final : public v1::HeadEyeService::CallbackService {
+ public:
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context,
+                                 const v1::GazeRequest* request,
+                                 v1::GazePlan* reply) override {
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    if (calls_++ == 0) {
+      reactor->Finish(grpc::Status(grpc::StatusCode::CANCELLED, "shutdown"));
+      return reactor;
+    }
+    absl::StatusOr<GazeRequest> parsed = wire::RequestFromProto(*request);
+    absl::StatusOr<GazePlan> plan = MakeGazePlan(*parsed);
+    wire::PlanToProto(*plan, reply);
+    reactor->Finish(grpc::Status::OK);
+    return reactor;
+  }
+  std::atomic<int> calls_{0};
+};
+
+TEST(RemoteClientTest, ACancelledCallIsRetried) {
+  for (int max_retries : {1, 0}) {
+    CancelsFirstService service;
+    int port = 0;
+    grpc::ServerBuilder builder;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(),
+                             &port);
+    builder.RegisterService(&service);
+    std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+    ASSERT_NE(server, nullptr);
+    client::RemoteOptions options;
+    options.target = "127.0.0.1:" + std::to_string(port);
+    options.max_retries = max_retries;
+    options.initial_backoff = absl::Milliseconds(10);
+    auto remote = *client::MakeRemoteClient(options);
+    const absl::StatusOr<GazePlan> plan = remote->Plan(SmallRequest());
+    if (max_retries == 1) {
+      ASSERT_TRUE(plan.ok()) << plan.status();
+      EXPECT_EQ(plan->frame_count, MakeGazePlan(SmallRequest())->frame_count);
+      EXPECT_EQ(service.calls_, 2);
+    } else {
+      EXPECT_EQ(plan.status().code(), absl::StatusCode::kUnavailable);
+      EXPECT_THAT(plan.status().message(),
+                  HasSubstr("the server or the connection cancelled the call"));
+      EXPECT_EQ(service.calls_, 1);
+    }
+    server->Shutdown();
+  }
 }
 
 // The pause between attempts: base initial x 2^k up to the cap, each pause

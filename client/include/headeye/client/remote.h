@@ -98,7 +98,10 @@ std::shared_ptr<grpc::Channel> MakeChannel(const RemoteOptions& options);
 // breaks with UNAVAILABLE (server restarted, connection lost): after the
 // backoff they call again with start_frame = the next frame not yet
 // delivered, so the sink sees every frame exactly once, in order. Plan and
-// ListModels retry UNAVAILABLE the same way. Other errors return at once
+// ListModels retry UNAVAILABLE the same way. A CANCELLED the client did not
+// cause (a server shutting down cancels calls that were just arriving) is
+// reported as UNAVAILABLE, "the server or the connection cancelled the
+// call ...", and retried like it. Other errors return at once
 // with the server's code, message and (when the server named one) field
 // payload; DEADLINE_EXCEEDED (a call that connected but did not finish in
 // time) is not retried. CheckHealth (health.h) is the exception that does
