@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
@@ -597,11 +598,13 @@ GazePose PoseOf(const Frame& f) {
   return p;
 }
 
-// Plans shift k from the pose at its onset. `next_onset_s` is the next
-// target's onset (+inf for the last).
-ShiftPlan PlanShift(const GazeScript& script, size_t k, const GazePose& pose,
-                    const Motion& motion, const OculomotorRange& range,
-                    const ModelTables& tables) {
+// Plans shift k from the pose at its onset. INVALID_ARGUMENT, naming the
+// target, only for tables whose durations make the shift longer than any
+// frame count (MakeGazePlan's error).
+absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
+                                    const GazePose& pose, const Motion& motion,
+                                    const OculomotorRange& range,
+                                    const ModelTables& tables) {
   const GazeTarget& target = script.targets[k];
   const bool last = k + 1 == script.targets.size();
   ShiftPlan s;
@@ -639,7 +642,17 @@ ShiftPlan PlanShift(const GazeScript& script, size_t k, const GazePose& pose,
   r.fps = script.fps;
   r.mode = script.mode;
   const absl::StatusOr<GazePlan> made = MakeGazePlan(r, tables);
-  // Cannot fail: every field was validated or constructed in range.
+  // Every field of r is in range for a pose the tables keep finite, so
+  // only tables that ValidateModelTables accepts but whose numbers are
+  // absurd fail here (found by fuzz/tables_fuzzer): durations that make the
+  // shift more than 2^32 frames long (finite but huge, or a tiny
+  // table_fps), or angles that overflow the pose at this onset to infinity
+  // (and A_k to NaN).
+  if (!made.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        kTargetsField, "[", k, "]: the model's tables cannot plan this shift: ",
+        made.status().message()));
+  }
   const GazePlan& g = *made;
   s.model_display_time_s = g.model_display_time_s;
   s.head_share = g.head_share;
@@ -762,7 +775,10 @@ absl::StatusOr<ScriptPlan> MakeScriptPlan(const GazeScript& script,
       pose = PoseOf(f);
       if (natural) motion = NaturalMotionAt(previous, tau);
     }
-    plan.shifts.push_back(PlanShift(script, k, pose, motion, range, tables));
+    absl::StatusOr<ShiftPlan> shift =
+        PlanShift(script, k, pose, motion, range, tables);
+    if (!shift.ok()) return shift.status();
+    plan.shifts.push_back(*std::move(shift));
     plan.onsets_s.push_back(script.targets[k].onset_s);
     implied_end = std::max(implied_end, plan.shifts.back().end_s);
   }

@@ -110,6 +110,12 @@ std::string TargetFieldPath(size_t k, const char* field);
 // count N over kMaxScriptFrames, which names `end_time_s` when it was set
 // and `fps` when the targets imply the length. `tables` must be valid (its
 // OMR bounds the start pose); ValidateModelTables errors are returned as is.
+// Tables that validate but whose numbers are absurd (durations so long that
+// a shift would last more than 2^32 frames at the script's fps, as
+// MakeGazePlan refuses it, or angles so large that the pose overflows to
+// infinity) give INVALID_ARGUMENT "targets[k]: the model's tables cannot
+// plan this shift: ..." for the first such shift, with no field payload:
+// the fault is the model's, not a field's.
 absl::Status ValidateGazeScript(
     const GazeScript& script, const ModelTables& tables = DefaultModelTables());
 
