@@ -19,6 +19,8 @@
 
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
+#include "google/protobuf/descriptor.h"
+#include "google/protobuf/message.h"
 #include "google/protobuf/util/json_util.h"
 #include "headeye/model/numbers.h"
 
@@ -309,6 +311,44 @@ absl::StatusOr<ModelTables> ModelTablesFromFile(const v1::ModelFile& file) {
   return tables;
 }
 
+namespace {
+
+// Every -0 in `message` (recursively) as 0. Protobuf prints -0 as "-0",
+// which its JSON parser reads back as 0, while it reads "-0.0" as -0: a file
+// loaded from "-0.0" and saved as is would load back to other bits, and
+// saving it again would give other bytes (found by
+// fuzz/model_file_fuzzer).
+void NegativeZerosToZero(google::protobuf::Message* message) {
+  using google::protobuf::FieldDescriptor;
+  const google::protobuf::Descriptor* d = message->GetDescriptor();
+  const google::protobuf::Reflection* r = message->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) {
+      if (f->is_repeated()) {
+        for (int k = 0; k < r->FieldSize(*message, f); ++k) {
+          if (r->GetRepeatedDouble(*message, f, k) == 0) {
+            r->SetRepeatedDouble(message, f, k, 0.0);
+          }
+        }
+      } else if ((!f->has_presence() || r->HasField(*message, f)) &&
+                 r->GetDouble(*message, f) == 0) {
+        r->SetDouble(message, f, 0.0);
+      }
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (f->is_repeated()) {
+        for (int k = 0; k < r->FieldSize(*message, f); ++k) {
+          NegativeZerosToZero(r->MutableRepeatedMessage(message, f, k));
+        }
+      } else if (r->HasField(*message, f)) {
+        NegativeZerosToZero(r->MutableMessage(message, f));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 absl::StatusOr<std::string> ModelFileToJson(const v1::ModelFile& file) {
   if (absl::StatusOr<ModelTables> tables = ModelTablesFromFile(file);
       !tables.ok()) {
@@ -320,9 +360,11 @@ absl::StatusOr<std::string> ModelFileToJson(const v1::ModelFile& file) {
   // Zeros are printed too: a slope of 0 is a value a reader should see, and
   // the optional fields are printed whenever they are set.
   options.always_print_primitive_fields = true;
+  v1::ModelFile normalized = file;
+  NegativeZerosToZero(&normalized);
   std::string json;
-  if (auto status =
-          google::protobuf::util::MessageToJsonString(file, &json, options);
+  if (auto status = google::protobuf::util::MessageToJsonString(normalized,
+                                                                &json, options);
       !status.ok()) {
     return absl::InternalError(
         absl::StrCat("model file: cannot print JSON: ", status.ToString()));

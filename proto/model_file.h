@@ -58,8 +58,10 @@ absl::StatusOr<ModelTables> ModelTablesFromFile(const v1::ModelFile& file);
 
 // The JSON text SaveModelFile writes for `file`: proto3 JSON with the proto
 // field names, indented one space per level, every set field printed (zeros
-// too), numbers that parse back to the same doubles, ending in a newline.
-// INVALID_ARGUMENT if `file` does not validate (ModelTablesFromFile).
+// too), numbers that parse back to the same doubles (every -0 written as
+// 0, which the parser cannot keep apart: so the text loads back to a file
+// that prints the same text), ending in a newline. INVALID_ARGUMENT if
+// `file` does not validate (ModelTablesFromFile).
 absl::StatusOr<std::string> ModelFileToJson(const v1::ModelFile& file);
 
 struct LoadedModel {

@@ -325,6 +325,41 @@ TEST(ModelFileRoundTrip, NegativeZeroIsSavedAsZero) {
   EXPECT_EQ(again->sha256, loaded->sha256);
 }
 
+TEST(ModelFileRoundTrip, NegativeZeroReadFromTheTextIsSavedAsZero) {
+  // Found by fuzz/model_file_fuzzer: protobuf's JSON parser keeps "-0.0" as
+  // -0 (only "-0" reads as 0), and ModelFileToJson printed that -0 as "-0",
+  // so the saved file loaded back to other bits and saving it again gave
+  // other bytes. Every -0 is now written as 0.
+  std::string json = PaperJsonWith([](v1::ModelFile& file) {
+    file.mutable_rows(1)->mutable_eye_vor_angle()->set_slope(1.25);
+    file.mutable_eye_vor_shape()->set_a(1.25);
+  });
+  for (size_t at; (at = json.find("1.25")) != std::string::npos;) {
+    json.replace(at, 4, "-0.0");
+  }
+  const absl::StatusOr<LoadedModel> loaded = ParseModelFile(json, "t.json");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  ASSERT_TRUE(std::signbit(loaded->tables.rows[1].fits.eye_vor_angle.slope))
+      << "the parser no longer keeps -0.0; this test no longer tests that";
+
+  const absl::StatusOr<std::string> saved = ModelFileToJson(loaded->file);
+  ASSERT_TRUE(saved.ok()) << saved.status();
+  EXPECT_EQ(saved->find(": -0,"), std::string::npos) << *saved;
+  EXPECT_EQ(saved->find(": -0\n"), std::string::npos) << *saved;
+  const absl::StatusOr<LoadedModel> reloaded = ParseModelFile(*saved, "t.json");
+  ASSERT_TRUE(reloaded.ok()) << reloaded.status();
+  EXPECT_TRUE(SameBits(reloaded->tables.rows[1].fits.eye_vor_angle.slope, 0.0));
+  EXPECT_TRUE(SameBits(reloaded->tables.eye_vor_shape.a, 0.0));
+  ModelTables expected = loaded->tables;
+  expected.rows[1].fits.eye_vor_angle.slope = 0.0;
+  expected.eye_vor_shape.a = 0.0;
+  EXPECT_TRUE(TablesIdentical(reloaded->tables, expected));
+  const absl::StatusOr<std::string> saved_again =
+      ModelFileToJson(reloaded->file);
+  ASSERT_TRUE(saved_again.ok());
+  EXPECT_EQ(*saved_again, *saved);
+}
+
 TEST(ModelFileRoundTrip, SaveReplacesAnExistingFile) {
   const headeye::testing::TempDir tmp;
   ASSERT_TRUE(tmp.ok());
