@@ -3,6 +3,7 @@
 # and runs them; seed corpora are in corpus/<target>/.
 function(headeye_fuzzer name source)
   add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARGN})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()

@@ -3,14 +3,15 @@
 //
 // The model-tables validation: arbitrary tables (rows, fits, shapes, table
 // frame rate, oculomotor range) built from the input go through
-// ValidateModelTables; tables it accepts must then plan and evaluate every
-// valid request without undefined behaviour (the sanitizers' checks), and
-// give a plan with at least one frame (or, for extreme tables only,
-// INVALID_ARGUMENT). Frames must be
-// finite when every number in the tables is within kPlausible in magnitude:
-// ValidateModelTables asks only for finite numbers, and finite but absurd
-// ones (an angle intercept of 8e307 degrees) do overflow to infinity
-// (docs/reliability.md, "Fuzzing").
+// ValidateModelTables; tables it accepts must then plan every valid request
+// in every mode (GAZE_LOCKED, PAPER, NATURAL) and a small script without
+// undefined behaviour (the sanitizers' checks), and their frames must be
+// what model_checks.h asks: a plan with at least one frame (or
+// INVALID_ARGUMENT for a clip too long to count), a bounded sample of frames
+// (ends, spread, part boundaries) with the right index and time, the same bits
+// from EvaluateFrame and EvaluateFrames, and, when every number in the tables
+// is within kPlausible in magnitude, finite values with gaze = head + eye and
+// the eye within the oculomotor range (docs/reliability.md, "Fuzzing").
 
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -18,39 +19,12 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "headeye/model/frame.h"
-#include "headeye/model/plan.h"
+#include "fuzz/model_checks.h"
 #include "headeye/model/request.h"
+#include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 
 namespace {
-
-constexpr uint32_t kMaxFrames = 1024;  // Frames evaluated per request.
-constexpr double kPlausible = 1e6;
-
-bool Plausible(double v) { return std::fabs(v) <= kPlausible; }
-
-bool Plausible(const headeye::ModelTables& tables) {
-  for (const headeye::DisplayTimeRow& row : tables.rows) {
-    if (!Plausible(row.display_time_s)) return false;
-    for (int p = 0; p < headeye::kParameterCount; ++p) {
-      const headeye::LinearFit& fit =
-          row.fits.*headeye::kParameterMembers<headeye::LinearFit>[p];
-      if (!Plausible(fit.slope) || !Plausible(fit.intercept)) return false;
-    }
-  }
-  for (const headeye::ShapeConstants* s :
-       {&tables.eye_saccade_shape, &tables.eye_vor_shape,
-        &tables.head_movement_shape}) {
-    if (!Plausible(s->a) || !Plausible(s->b)) return false;
-  }
-  return Plausible(tables.oculomotor_range_deg) && tables.table_fps >= 1.0 &&
-         Plausible(tables.table_fps);
-}
-
-void Check(bool condition) {
-  if (!condition) __builtin_trap();
-}
 
 // Mostly plausible values, sometimes anything (NaN, infinities, huge).
 double Number(FuzzedDataProvider& in) {
@@ -63,6 +37,17 @@ double Number(FuzzedDataProvider& in) {
       return in.ConsumeFloatingPointInRange<double>(0.0, 60.0);
     default:
       return static_cast<double>(in.ConsumeIntegralInRange<int>(-2, 90));
+  }
+}
+
+headeye::SynthesisMode Mode(FuzzedDataProvider& in) {
+  switch (in.ConsumeIntegralInRange<int>(0, 2)) {
+    case 0:
+      return headeye::SynthesisMode::kGazeLocked;
+    case 1:
+      return headeye::SynthesisMode::kPaper;
+    default:
+      return headeye::SynthesisMode::kNatural;
   }
 }
 
@@ -96,35 +81,45 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   tables.table_fps = Number(in);
   tables.oculomotor_range_deg = Number(in);
   if (!headeye::ValidateModelTables(tables).ok()) return 0;
-  const bool plausible = Plausible(tables);
+  const bool plausible = headeye::fuzz::Plausible(tables);
 
   for (int k = 0; k < 3 && in.remaining_bytes() > 0; ++k) {
     headeye::GazeRequest request;
     request.angle_deg = in.ConsumeFloatingPointInRange<double>(-90.0, 90.0);
     request.display_time_s = in.ConsumeFloatingPointInRange<double>(1e-6, 60.0);
     request.fps = in.ConsumeFloatingPointInRange<double>(1e-3, 1000.0);
-    request.mode = in.ConsumeBool() ? headeye::SynthesisMode::kPaper
-                                    : headeye::SynthesisMode::kGazeLocked;
+    request.mode = Mode(in);
     if (!headeye::ValidateGazeRequest(request).ok()) continue;
-    const absl::StatusOr<headeye::GazePlan> plan =
-        headeye::MakeGazePlan(request, tables);
-    // Extreme tables may give a clip too long to count (INVALID_ARGUMENT);
-    // plausible ones always plan.
-    if (!plan.ok()) {
-      Check(!plausible &&
-            plan.status().code() == absl::StatusCode::kInvalidArgument);
-      continue;
-    }
-    Check(plan->frame_count >= 1);
-    const uint32_t end =
-        plan->frame_count > kMaxFrames ? kMaxFrames : plan->frame_count;
-    for (uint32_t i = 0; i < end; ++i) {
-      const headeye::Frame f = headeye::EvaluateFrame(*plan, i);
-      Check(std::isfinite(f.time_s));
-      Check(!plausible ||
-            (std::isfinite(f.head_yaw_deg) && std::isfinite(f.eye_yaw_deg) &&
-             std::isfinite(f.gaze_yaw_deg)));
-    }
+    headeye::fuzz::CheckRequest(tables, request, plausible);
   }
+
+  // A script of up to three targets, from a start pose inside the tables'
+  // oculomotor range.
+  if (in.remaining_bytes() == 0) return 0;
+  headeye::GazeScript script;
+  const int targets = in.ConsumeIntegralInRange<int>(1, 3);
+  double onset = 0.0;
+  for (int k = 0; k < targets; ++k) {
+    headeye::GazeTarget t;
+    t.onset_s = onset;
+    t.yaw_deg = in.ConsumeFloatingPointInRange<double>(-90.0, 90.0);
+    t.pitch_deg = in.ConsumeFloatingPointInRange<double>(-60.0, 60.0);
+    t.display_time_s = in.ConsumeFloatingPointInRange<double>(0.0, 60.0);
+    script.targets.push_back(t);
+    onset += in.ConsumeFloatingPointInRange<double>(1e-3, 3.0);
+  }
+  const headeye::OculomotorRange range = headeye::OculomotorRangeOf(tables);
+  script.start.head_yaw_deg = in.ConsumeFloatingPointInRange<double>(-90, 90);
+  script.start.head_pitch_deg = in.ConsumeFloatingPointInRange<double>(-60, 60);
+  // 0.7 of each semi-axis: inside the ellipse (0.49 + 0.49 < 1).
+  script.start.eye_yaw_deg =
+      in.ConsumeFloatingPointInRange<double>(-0.7, 0.7) * range.yaw_deg;
+  script.start.eye_pitch_deg =
+      in.ConsumeFloatingPointInRange<double>(-0.7, 0.7) * range.pitch_deg;
+  script.fps = in.ConsumeFloatingPointInRange<double>(1e-3, 1000.0);
+  script.mode = Mode(in);
+  script.blinks = in.ConsumeBool();
+  script.seed = in.ConsumeIntegral<uint64_t>();
+  headeye::fuzz::CheckScript(tables, script, plausible);
   return 0;
 }
