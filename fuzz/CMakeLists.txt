@@ -1,6 +1,6 @@
 # libFuzzer targets (HEADEYE_BUILD_FUZZERS, clang only): what the server does
-# with request bytes, and the model-tables validation. scripts/fuzz.sh builds
-# and runs them; seed corpora are in corpus/<target>/.
+# with request and script bytes, and the model-tables validation.
+# scripts/fuzz.sh builds and runs them; seed corpora are in corpus/<name>/.
 function(headeye_fuzzer name source)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -10,3 +10,4 @@ endfunction()
 
 headeye_fuzzer(headeye_request_fuzzer request_fuzzer.cc headeye::wire headeye::model)
 headeye_fuzzer(headeye_tables_fuzzer tables_fuzzer.cc headeye::model)
+headeye_fuzzer(headeye_script_fuzzer script_fuzzer.cc headeye::wire headeye::model)

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "google/protobuf/stubs/logging.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
@@ -60,6 +61,13 @@ void CheckFrame(const headeye::GazePlan& plan, const headeye::GazePlan& wired,
 }
 
 }  // namespace
+
+// Protobuf logs every string field with invalid UTF-8 it parses; the
+// fuzzer makes millions of them.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  google::protobuf::SetLogHandler(nullptr);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   headeye::v1::GazeRequest proto;
