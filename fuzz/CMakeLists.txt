@@ -1,6 +1,7 @@
 # libFuzzer targets (HEADEYE_BUILD_FUZZERS, clang only): what the server does
-# with request and script bytes, and the model-tables validation.
-# scripts/fuzz.sh builds and runs them; seed corpora are in corpus/<name>/.
+# with request and script bytes, the model-tables validation and model
+# files. scripts/fuzz.sh builds and runs them; seed corpora are in
+# corpus/<name>/, dictionaries in <name>.dict.
 function(headeye_fuzzer name source)
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -11,3 +12,5 @@ endfunction()
 headeye_fuzzer(headeye_request_fuzzer request_fuzzer.cc headeye::wire headeye::model)
 headeye_fuzzer(headeye_tables_fuzzer tables_fuzzer.cc headeye::model)
 headeye_fuzzer(headeye_script_fuzzer script_fuzzer.cc headeye::wire headeye::model)
+headeye_fuzzer(headeye_model_file_fuzzer model_file_fuzzer.cc
+  headeye::model_file headeye::model)
