@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang-14, ASan and UBSan in
-# build-fuzz/ and runs each for a bounded time (CI-friendly). A crash stops
-# the script with its input under build-fuzz/artifacts/<target>/; add that
-# input to fuzz/corpus/<target>/ and a regression test when fixing it.
+# build-fuzz/ and runs each for a bounded time (CI-friendly), one after the
+# other, with its seeds (fuzz/corpus/<name>/) and dictionary (fuzz/<name>.dict)
+# if it has one. A crash stops the script with its input under
+# build-fuzz/artifacts/<target>/; add that input to fuzz/corpus/<name>/ and a
+# regression test when fixing it.
 #
 #   scripts/fuzz.sh                  every target, 30 s each
 #   FUZZ_SECONDS=600 scripts/fuzz.sh
@@ -13,7 +15,9 @@ cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-30}"
 runs="${FUZZ_RUNS:-}"
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(headeye_request_fuzzer headeye_tables_fuzzer)
+[ ${#targets[@]} -gt 0 ] || targets=(headeye_request_fuzzer
+  headeye_script_fuzzer headeye_tables_fuzzer headeye_model_file_fuzzer
+  headeye_recordings_fuzzer)
 
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja \
@@ -27,8 +31,11 @@ fi
 cmake --build build-fuzz -j2 --target "${targets[@]}"
 
 for target in "${targets[@]}"; do
-  seeds="fuzz/corpus/${target#headeye_}"
-  seeds="${seeds%_fuzzer}"
+  name="${target#headeye_}"
+  name="${name%_fuzzer}"
+  seeds="fuzz/corpus/$name"
+  dict=()
+  [ ! -f "fuzz/$name.dict" ] || dict=(-dict="fuzz/$name.dict")
   corpus="build-fuzz/corpus/$target"
   artifacts="build-fuzz/artifacts/$target/"
   mkdir -p "$corpus" "$artifacts"
@@ -38,10 +45,12 @@ for target in "${targets[@]}"; do
   start=$(date +%s)
   # The working corpus first (new inputs go there), the seeds read-only.
   status=0
-  "build-fuzz/fuzz/$target" "${limit[@]}" -print_final_stats=1 \
+  "build-fuzz/fuzz/$target" "${limit[@]}" "${dict[@]}" -print_final_stats=1 \
     -artifact_prefix="$artifacts" "$corpus" "$seeds" \
     >"build-fuzz/$target.log" 2>&1 || status=$?
-  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|SUMMARY)|ERROR|Test unit written" \
+  # The last status line (executions, coverage, corpus), then the totals.
+  grep -E "^#[0-9]+" "build-fuzz/$target.log" | tail -n 1 || true
+  grep -E "^(stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb|SUMMARY)|ERROR|Test unit written" \
     "build-fuzz/$target.log" || true
   echo "fuzz: $target exit $status after $(( $(date +%s) - start )) s"
   [ "$status" -eq 0 ] || exit "$status"
