@@ -4,10 +4,13 @@
 # server, consumers of the exported files), builds the container image and
 # serves from it (deploy/test-image.sh), then runs the bounded sanitizer
 # job (scripts/sanitizers.sh: the model, wire and server suites under
-# ASan + UBSan, the server suites under TSan).
+# ASan + UBSan, the server suites under TSan) and every libFuzzer target for
+# a bounded time (scripts/fuzz.sh, FUZZ_SECONDS each, 10 by default here;
+# the long runs are in docs/reliability.md).
 #
-# HEADEYE_SKIP_IMAGE_TEST=1 or HEADEYE_SKIP_SANITIZERS=1 leave a part out
-# (for a quick local run; CI runs everything).
+# HEADEYE_SKIP_IMAGE_TEST=1, HEADEYE_SKIP_SANITIZERS=1 or
+# HEADEYE_SKIP_FUZZ=1 leave a part out (for a quick local run; CI runs
+# everything).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -18,4 +21,7 @@ if [ "${HEADEYE_SKIP_IMAGE_TEST:-0}" != 1 ]; then
 fi
 if [ "${HEADEYE_SKIP_SANITIZERS:-0}" != 1 ]; then
   scripts/sanitizers.sh
+fi
+if [ "${HEADEYE_SKIP_FUZZ:-0}" != 1 ]; then
+  FUZZ_SECONDS="${FUZZ_SECONDS:-10}" scripts/fuzz.sh
 fi
