@@ -40,8 +40,12 @@ for target in "${targets[@]}"; do
   artifacts="build-fuzz/artifacts/$target/"
   mkdir -p "$corpus" "$artifacts"
   limit=(-max_total_time="$seconds")
-  [ -z "$runs" ] || limit=(-runs="$runs")
-  echo "fuzz: $target (${runs:+$runs runs}${runs:-$seconds s}; seeds $seeds)"
+  what="$seconds s"
+  if [ -n "$runs" ]; then
+    limit=(-runs="$runs")
+    what="$runs runs"
+  fi
+  echo "fuzz: $target ($what; seeds $seeds)"
   start=$(date +%s)
   # The working corpus first (new inputs go there), the seeds read-only.
   status=0
