@@ -288,6 +288,7 @@ std::string FlagForField(const std::string& field) {
       {client::kTargetOption, "--target"},
       {client::kDeadlineOption, "--deadline"},
       {client::kMaxRetriesOption, "--max-retries"},
+      {client::kInitialBackoffOption, "--initial-backoff"},
       {client::kTlsCaOption, "--tls-ca"},
       {client::kTlsCertOption, "--tls-cert"},
       {client::kTlsKeyOption, "--tls-key"},
