@@ -7,9 +7,10 @@
 // boundary) is what frame.h promises, unless the clip would be longer than a
 // uint32 frame count (INVALID_ARGUMENT), and a small script plans or is
 // refused for its length. Frames must be finite only when every number in the
-// tables is within kPlausible in magnitude: ValidateModelTables asks for
-// finite numbers only, and finite but absurd ones (an angle intercept of
-// 8e307 degrees) do overflow to infinity (docs/reliability.md, "Fuzzing").
+// tables is within kPlausible in magnitude (the shapes' a within
+// kPlausibleShapeA): ValidateModelTables asks for finite numbers only, and
+// finite but absurd ones (an angle intercept of 8e307 degrees, a shape's a
+// of -910) do overflow to infinity (docs/reliability.md, "Fuzzing").
 // Header-only, for the fuzz targets alone.
 
 #ifndef HEADEYE_FUZZ_MODEL_CHECKS_H_
@@ -34,6 +35,12 @@
 namespace headeye::fuzz {
 
 inline constexpr double kPlausible = 1e6;
+// A shape's a is the exponent of g(u) = e^(a (u - 1)) sin(pi u / 2)^b
+// (model-spec D4): for a < 0, g reaches e^-a near u = 0, which overflows
+// from a < -709.8 on (the model-file fuzzer's head shape a = -910 made the
+// head infinite); the paper's are 1.21, 0 and -0.19. Within 100, e^100
+// times the largest plausible angle (9.1e7 degrees) stays finite.
+inline constexpr double kPlausibleShapeA = 100;
 // Frames evaluated per request or script beyond the boundaries: spread
 // evenly over N, whatever N (a clip of extreme tables may have 1e9 frames).
 inline constexpr uint32_t kSpreadSamples = 12;
@@ -77,7 +84,9 @@ inline bool Plausible(const ModelTables& tables) {
   for (const ShapeConstants* s :
        {&tables.eye_saccade_shape, &tables.eye_vor_shape,
         &tables.head_movement_shape}) {
-    if (!Plausible(s->a) || !Plausible(s->b)) return false;
+    if (!(std::fabs(s->a) <= kPlausibleShapeA) || !Plausible(s->b)) {
+      return false;
+    }
   }
   return Plausible(tables.oculomotor_range_deg) && tables.table_fps >= 1.0 &&
          Plausible(tables.table_fps);
