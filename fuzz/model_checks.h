@@ -8,9 +8,10 @@
 // uint32 frame count (INVALID_ARGUMENT), and a small script plans or is
 // refused for its length. Frames must be finite only when every number in the
 // tables is within kPlausible in magnitude (the shapes' a within
-// kPlausibleShapeA): ValidateModelTables asks for finite numbers only, and
-// finite but absurd ones (an angle intercept of 8e307 degrees, a shape's a
-// of -910) do overflow to infinity (docs/reliability.md, "Fuzzing").
+// kPlausibleShapeA, the oculomotor range at least kPlausibleMinRange):
+// ValidateModelTables asks for finite numbers only, and finite but absurd
+// ones (an angle intercept of 8e307 degrees, a shape's a of -910, a range
+// of 5e-322 degrees) do overflow (docs/reliability.md, "Fuzzing").
 // Header-only, for the fuzz targets alone.
 
 #ifndef HEADEYE_FUZZ_MODEL_CHECKS_H_
@@ -41,6 +42,11 @@ inline constexpr double kPlausible = 1e6;
 // head infinite); the paper's are 1.21, 0 and -0.19. Within 100, e^100
 // times the largest plausible angle (9.1e7 degrees) stays finite.
 inline constexpr double kPlausibleShapeA = 100;
+// The eye's normalised radius divides angles by the oculomotor range and
+// squares the ratio (pitch.h), which overflows for a range below about
+// 1e-150 degrees (the model-file fuzzer's 5e-322 made a NATURAL script's eye
+// NaN); 1e-100 keeps the square of any plausible angle's ratio finite.
+inline constexpr double kPlausibleMinRange = 1e-100;
 // Frames evaluated per request or script beyond the boundaries: spread
 // evenly over N, whatever N (a clip of extreme tables may have 1e9 frames).
 inline constexpr uint32_t kSpreadSamples = 12;
@@ -88,8 +94,9 @@ inline bool Plausible(const ModelTables& tables) {
       return false;
     }
   }
-  return Plausible(tables.oculomotor_range_deg) && tables.table_fps >= 1.0 &&
-         Plausible(tables.table_fps);
+  return Plausible(tables.oculomotor_range_deg) &&
+         tables.oculomotor_range_deg >= kPlausibleMinRange &&
+         tables.table_fps >= 1.0 && Plausible(tables.table_fps);
 }
 
 // MakeGazePlan's refusal of tables whose durations make a clip of more than
