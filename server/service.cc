@@ -297,7 +297,14 @@ absl::Time HeadEyeServiceImpl::ConnectionFirstSeen(const std::string& peer) {
 absl::Status HeadEyeServiceImpl::WhyCut(
     const grpc::CallbackServerContext* context,
     absl::Time connection_first_seen) const {
-  if (context->deadline() <= std::chrono::system_clock::now()) {
+  // The server's copy of the deadline is the client's shifted later by the
+  // request's transit (it travels as a relative timeout), so the client's
+  // own timer can fire, and its cancel arrive, just before the server's
+  // copy has passed: a cut within kDeadlineSlack of the deadline is the
+  // deadline.
+  constexpr std::chrono::milliseconds kDeadlineSlack(250);
+  if (context->deadline() <=
+      std::chrono::system_clock::now() + kDeadlineSlack) {
     return absl::DeadlineExceededError(
         "ended by the server: the call's deadline passed");
   }
