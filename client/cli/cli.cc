@@ -40,11 +40,6 @@ absl::Status WithFlag(const absl::Status& status) {
       status.code(), absl::StrCat(FlagForField(field), ": ", status.message()));
 }
 
-// An error about the --out file, leading with the flag.
-absl::Status OutError(const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat("--out: ", status.message()));
-}
-
 absl::Status Synth(const CliOptions& options, const GazeRequest& request,
                    Client& client, std::ostream& stdout_stream) {
   return WriteClip(
@@ -58,6 +53,11 @@ absl::Status Synth(const CliOptions& options, const GazeRequest& request,
 }
 
 #ifdef HEADEYE_HAVE_PLOT
+// An error about the --out image, leading with the flag.
+absl::Status OutError(const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat("--out: ", status.message()));
+}
+
 // The plan and frames [start_frame, N) of `request` from `client`, for a
 // plot panel.
 absl::StatusOr<plot::PlotCurves> FetchCurves(Client& client,
