@@ -104,8 +104,9 @@ void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out);
 // The same bytes written to `out`, which must have room for
 // MaxFrameChunkBytes(frames.size()); returns the length of the bytes (at
 // most that). Bytes of `out` between that length and the bound may be
-// overwritten (a field left out is still written, then not counted). For a caller that owns the memory the bytes go to (the server
-// encodes into a gRPC slice, with no copy and no zero fill).
+// overwritten (a field left out is still written, then not counted). For a
+// caller that owns the memory the bytes go to (the server encodes into a gRPC
+// slice, with no copy and no zero fill).
 size_t EncodeFrameChunk(absl::Span<const Frame> frames, char* out);
 
 // An upper bound on the serialized FrameChunk of `frame_count` frames: 94
