@@ -291,16 +291,7 @@ absl::Status CompareFrame(const Frame& expected, const v1::HeadEyeFrame& got) {
   if (frame->index != expected.index) {
     return differ("index", expected.index, frame->index);
   }
-  const std::pair<const char*, double Frame::*> doubles[] = {
-      {"time_s", &Frame::time_s},
-      {"head_yaw_deg", &Frame::head_yaw_deg},
-      {"eye_yaw_deg", &Frame::eye_yaw_deg},
-      {"gaze_yaw_deg", &Frame::gaze_yaw_deg},
-      {"head_pitch_deg", &Frame::head_pitch_deg},
-      {"eye_pitch_deg", &Frame::eye_pitch_deg},
-      {"gaze_pitch_deg", &Frame::gaze_pitch_deg},
-      {"eyelid_closure", &Frame::eyelid_closure}};
-  for (const auto& [name, field] : doubles) {
+  for (const auto& [name, field] : kFrameDoubles) {
     if (!SameBits(expected.*field, (*frame).*field)) {
       return differ_bits(name, expected.*field, (*frame).*field);
     }

@@ -26,6 +26,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -201,6 +202,18 @@ std::string FormatReport(const FaultOptions& options,
 // same NaN). DATA_LOSS naming the first field that differs, with both
 // values, otherwise (or FrameFromProto's error).
 absl::Status CompareFrame(const Frame& expected, const v1::HeadEyeFrame& got);
+
+// The Frame's doubles by field name, the ones CompareFrame checks bit for
+// bit.
+inline constexpr std::pair<const char*, double Frame::*> kFrameDoubles[] = {
+    {"time_s", &Frame::time_s},
+    {"head_yaw_deg", &Frame::head_yaw_deg},
+    {"eye_yaw_deg", &Frame::eye_yaw_deg},
+    {"gaze_yaw_deg", &Frame::gaze_yaw_deg},
+    {"head_pitch_deg", &Frame::head_pitch_deg},
+    {"eye_pitch_deg", &Frame::eye_pitch_deg},
+    {"gaze_pitch_deg", &Frame::gaze_pitch_deg},
+    {"eyelid_closure", &Frame::eyelid_closure}};
 
 // A random valid request in a random mode (each a third of the time), with
 // a random start_frame a tenth of the time, of at most max_frames frames

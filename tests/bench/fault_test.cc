@@ -155,16 +155,7 @@ TEST(CompareFrameTest, TheSameFrameMatches) {
 
 TEST(CompareFrameTest, OneBitOffInAnyDoubleIsNamed) {
   const Frame frame = ScriptFrame();
-  const std::pair<const char*, double Frame::*> fields[] = {
-      {"time_s", &Frame::time_s},
-      {"head_yaw_deg", &Frame::head_yaw_deg},
-      {"eye_yaw_deg", &Frame::eye_yaw_deg},
-      {"gaze_yaw_deg", &Frame::gaze_yaw_deg},
-      {"head_pitch_deg", &Frame::head_pitch_deg},
-      {"eye_pitch_deg", &Frame::eye_pitch_deg},
-      {"gaze_pitch_deg", &Frame::gaze_pitch_deg},
-      {"eyelid_closure", &Frame::eyelid_closure}};
-  for (const auto& [name, field] : fields) {
+  for (const auto& [name, field] : bench::kFrameDoubles) {
     Frame sent = frame;
     sent.*field = std::nextafter(sent.*field, 1e300);  // The last bit.
     v1::HeadEyeFrame proto;
