@@ -440,7 +440,15 @@ TEST(ScriptMemoryTest, ServerMemoryIsBoundedWhileAnHourLongScriptIsReadSlowly) {
   // A slow read: far from the whole clip.
   EXPECT_LT(frames, 1000000u);
   // The clip's frames as Frame structs alone would be about 290 MB.
-  EXPECT_LT(peak - before, 16 * 1024)
+#if defined(__SANITIZE_THREAD__)
+  // TSan shadows every byte the server touches (gRPC's slices and buffers
+  // included) several times over: 42 MB of growth measured where the
+  // production build grows by under 16. Still a third of the clip.
+  constexpr long kBoundKb = 96 * 1024;
+#else
+  constexpr long kBoundKb = 16 * 1024;
+#endif
+  EXPECT_LT(peak - before, kBoundKb)
       << "before " << before << " kB, peak " << peak << " kB, " << frames
       << " frames read";
   // The server still serves.
