@@ -10,10 +10,19 @@
 #   FUZZ_SECONDS=600 scripts/fuzz.sh
 #   FUZZ_RUNS=10000000 scripts/fuzz.sh headeye_request_fuzzer
 #                                    a fixed number of executions instead
+#   FUZZ_RSS_LIMIT_MB=4096 ...       libFuzzer's resident-memory limit
+#                                    (default 2048). Long runs need more:
+#                                    ASan's quarantine (256 MB of freed
+#                                    blocks) and its allocator's per-size
+#                                    caches grow the process for tens of
+#                                    minutes. A single allocation over
+#                                    2048 MB still fails the run
+#                                    (-malloc_limit_mb).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-30}"
 runs="${FUZZ_RUNS:-}"
+rss_limit_mb="${FUZZ_RSS_LIMIT_MB:-2048}"
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(headeye_request_fuzzer
   headeye_script_fuzzer headeye_tables_fuzzer headeye_model_file_fuzzer
@@ -50,6 +59,7 @@ for target in "${targets[@]}"; do
   # The working corpus first (new inputs go there), the seeds read-only.
   status=0
   "build-fuzz/fuzz/$target" "${limit[@]}" "${dict[@]}" -print_final_stats=1 \
+    -rss_limit_mb="$rss_limit_mb" -malloc_limit_mb=2048 \
     -artifact_prefix="$artifacts" "$corpus" "$seeds" \
     >"build-fuzz/$target.log" 2>&1 || status=$?
   # The last status line (executions, coverage, corpus), then the totals.
