@@ -440,11 +440,13 @@ TEST(ScriptMemoryTest, ServerMemoryIsBoundedWhileAnHourLongScriptIsReadSlowly) {
   // A slow read: far from the whole clip.
   EXPECT_LT(frames, 1000000u);
   // The clip's frames as Frame structs alone would be about 290 MB.
-#if defined(__SANITIZE_THREAD__)
-  // TSan shadows every byte the server touches (gRPC's slices and buffers
-  // included) several times over: 42 MB of growth measured where the
-  // production build grows by under 16. Still a third of the clip.
-  constexpr long kBoundKb = 96 * 1024;
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizers' allocators keep what the server frees: ASan holds
+  // freed blocks in its quarantine (up to 256 MB) and TSan shadows every
+  // byte touched, gRPC's buffers included (growth of 17 MB under ASan and
+  // 42 MB under TSan measured, where the release build stays under 16).
+  // The run still shows the clip is not buffered: under half of it.
+  constexpr long kBoundKb = 128 * 1024;
 #else
   constexpr long kBoundKb = 16 * 1024;
 #endif
