@@ -79,14 +79,9 @@ TEST(LimitsTest, A100MiBRequestCostsLessThan5MBOfServerMemory) {
   EXPECT_EQ(big.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
       << big.status.error_message();
   const long after = PeakRssKib(server.process().pid());
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizers' allocators (ASan's quarantine and padding, TSan's
-  // shadow memory) add their own cost: the production bound is for the
-  // production build.
-  constexpr long kBoundKib = 16 * 1000;
-#else
-  constexpr long kBoundKib = 5 * 1000;
-#endif
+  // The production bound is for the production build; the sanitizers'
+  // allocators (ASan's quarantine and padding, TSan's shadow) get more.
+  constexpr long kBoundKib = kSanitizedAllocator ? 16 * 1000 : 5 * 1000;
   EXPECT_LT(after - before, kBoundKib)
       << "peak RSS " << before << " KiB -> " << after << " KiB";
   ExpectStillServes(server);

@@ -440,16 +440,10 @@ TEST(ScriptMemoryTest, ServerMemoryIsBoundedWhileAnHourLongScriptIsReadSlowly) {
   // A slow read: far from the whole clip.
   EXPECT_LT(frames, 1000000u);
   // The clip's frames as Frame structs alone would be about 290 MB.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizers' allocators keep what the server frees: ASan holds
-  // freed blocks in its quarantine (up to 256 MB) and TSan shadows every
-  // byte touched, gRPC's buffers included (growth of 17 MB under ASan and
-  // 42 MB under TSan measured, where the release build stays under 16).
-  // The run still shows the clip is not buffered: under half of it.
-  constexpr long kBoundKb = 128 * 1024;
-#else
-  constexpr long kBoundKb = 16 * 1024;
-#endif
+  // Under the sanitizers the server grew by 17 MB (ASan) and 42 MB (TSan)
+  // where the release build stays under 16: their bound is under half the
+  // clip, which still shows it is not buffered.
+  constexpr long kBoundKb = kSanitizedAllocator ? 128 * 1024 : 16 * 1024;
   EXPECT_LT(peak - before, kBoundKb)
       << "before " << before << " kB, peak " << peak << " kB, " << frames
       << " frames read";

@@ -47,6 +47,18 @@ inline int TestTimeScale() {
   return std::max(scale, 1);
 }
 
+// Whether the binaries under test allocate through a sanitizer, so that
+// resident-memory bounds made for the release build do not hold: ASan
+// keeps freed blocks in its quarantine (up to 256 MB) and TSan shadows
+// every byte the process touches, gRPC's buffers included. Tests of a
+// memory bound keep running there with a looser bound that still shows
+// what they are about.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizedAllocator = true;
+#else
+inline constexpr bool kSanitizedAllocator = false;
+#endif
+
 inline constexpr char kServerPath[] = HEADEYE_SERVER_PATH;
 inline constexpr char kCliPath[] = HEADEYE_CLI_PATH;
 
