@@ -36,6 +36,9 @@ constexpr int kRightLidNode = 4;
 
 void AppendFloats(const std::vector<float>& values,
                   std::vector<unsigned char>* bytes) {
+  // memcpy from an empty vector's data() (null) is undefined even for 0
+  // bytes; a channel with no keys (a clip without lids) has none.
+  if (values.empty()) return;
   const size_t at = bytes->size();
   bytes->resize(at + values.size() * sizeof(float));
   // glTF buffers are little-endian, as are the hosts headeye builds for.

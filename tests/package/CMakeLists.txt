@@ -6,6 +6,6 @@
 add_test(NAME package.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh
     ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
-    $<TARGET_FILE:headeye-server> ${CMAKE_COMMAND})
+    $<TARGET_FILE:headeye-server> ${CMAKE_COMMAND} "${HEADEYE_SANITIZE}")
 set_tests_properties(package.find_package_consumer PROPERTIES
   LABELS package TIMEOUT 600)

@@ -2,12 +2,15 @@
 # Copyright 2026 The headeye Authors.
 # SPDX-License-Identifier: Apache-2.0
 #
-# consumer_test.sh BUILD_DIR CONSUMER_SOURCE SERVER_BINARY CMAKE
+# consumer_test.sh BUILD_DIR CONSUMER_SOURCE SERVER_BINARY CMAKE [SANITIZE]
 # Installs BUILD_DIR into a fresh prefix, builds the consumer project against
 # it and runs it against a headeye-server on a free loopback port. Exits
-# non-zero, saying which step failed, if any step does.
+# non-zero, saying which step failed, if any step does. SANITIZE is the
+# build's HEADEYE_SANITIZE ('' for none): libraries built with a sanitizer
+# need its runtime in whatever links them, so the consumer is built with
+# the same -fsanitize flags, as a user of such a build would.
 set -euo pipefail
-build_dir=$1 consumer=$2 server_bin=$3 cmake=$4
+build_dir=$1 consumer=$2 server_bin=$3 cmake=$4 sanitize=${5:-}
 work=$(mktemp -d)
 server_pid=
 cleanup() {
@@ -38,7 +41,9 @@ step "configure and build the consumer with find_package(headeye)"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 "$cmake" -S "$consumer" -B "$work/consumer-build" "${generator[@]}" \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" 2>&1 ||
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+  ${sanitize:+-DCMAKE_CXX_FLAGS=-fsanitize=$sanitize} \
+  ${sanitize:+-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=$sanitize} >"$work/configure.log" 2>&1 ||
   { cat "$work/configure.log"; exit 1; }
 "$cmake" --build "$work/consumer-build" -j2 >"$work/build.log" 2>&1 ||
   { cat "$work/build.log"; exit 1; }
