@@ -4,7 +4,9 @@
 #
 #   asan  build-asan/ (the asan preset: Debug, -fsanitize=address,undefined):
 #         the server, the CLI, and the model, wire-layer and server suites
-#         (ctest labels model, proto, server), with the asan test preset's
+#         (ctest labels model, proto, server) and the export writers' suite
+#         (in-process and through the CLI; the consumers in Node and
+#         Blender are left to the full run), with the asan test preset's
 #         environment: LSan suppressions for system libraries only, UBSan
 #         halting on the first report.
 #   tsan  build-tsan/ (the tsan preset: Debug, -fsanitize=thread): the
@@ -36,8 +38,10 @@ for job in "${jobs[@]}"; do
     asan)
       cmake --preset asan -G Ninja >/dev/null
       cmake --build build-asan -j2 --target headeye headeye_model_test \
-        headeye_wire_test "${server_suites[@]}"
+        headeye_wire_test export_writers_test "${server_suites[@]}"
       ctest --preset asan -L '^(model|proto|server)$' --timeout 900
+      ctest --preset asan --timeout 900 -R \
+        '^export\.(BvhWriterTest|ExportCliTest|ExportFormatsTest|ExportWriterTest|GltfWriterTest|ScriptClipTest)\.'
       ;;
     tsan)
       cmake --preset tsan -G Ninja >/dev/null
