@@ -39,9 +39,10 @@ for job in "${jobs[@]}"; do
       cmake --preset asan -G Ninja >/dev/null
       cmake --build build-asan -j2 --target headeye headeye_model_test \
         headeye_wire_test export_writers_test "${server_suites[@]}"
-      ctest --preset asan -L '^(model|proto|server)$' --timeout 900
-      ctest --preset asan --timeout 900 -R \
-        '^export\.(BvhWriterTest|ExportCliTest|ExportFormatsTest|ExportWriterTest|GltfWriterTest|ScriptClipTest)\.'
+      # The export label but for the consumers' suites (tests/export/
+      # consumers_test.cc), so a new writer test is in without a change here.
+      ctest --preset asan -L '^(model|proto|server|export)$' --timeout 900 \
+        -E '^export\.(Cases/ConsumersTest|ScriptConsumersTest|BlenderImportTest|RemoteExportTest)\.'
       ;;
     tsan)
       cmake --preset tsan -G Ninja >/dev/null
