@@ -65,6 +65,24 @@ double FixationTimeWithHint(const BlinkPlan& plan, double t, size_t* hint) {
   return w.fixation_start_s + (std::min(t, w.end_s) - w.start_s);
 }
 
+// Calls visit(b) for the spontaneous blinks starting in clip time
+// [from_s, to_s), in order.
+template <typename Visit>
+void VisitSpontaneousBlinks(const BlinkPlan& plan, double from_s, double to_s,
+                            Visit visit) {
+  if (!plan.enabled || !(from_s < to_s)) return;
+  const double first = std::floor(std::max(0.0, FixationTimeAt(plan, from_s)) /
+                                  kSpontaneousSlotS);
+  size_t hint = 0;
+  for (double j = std::max(0.0, first - 1.0); j < kSpontaneousMaxSlot; ++j) {
+    const uint64_t slot = static_cast<uint64_t>(j);
+    const double start =
+        ClipTimeOfFixation(plan, SlotFixationTime(plan.seed, slot), &hint);
+    if (start >= to_s) break;
+    if (start >= from_s) visit(SpontaneousBlinkAt(plan.seed, slot, start));
+  }
+}
+
 }  // namespace
 
 uint64_t SplitMix64Output(uint64_t seed, uint64_t n) {
@@ -192,20 +210,31 @@ double FixationTimeAt(const BlinkPlan& plan, double t) {
 std::vector<Blink> SpontaneousBlinksBetween(const BlinkPlan& plan,
                                             double from_s, double to_s) {
   std::vector<Blink> blinks;
-  if (!plan.enabled || !(from_s < to_s)) return blinks;
-  const double first = std::floor(std::max(0.0, FixationTimeAt(plan, from_s)) /
-                                  kSpontaneousSlotS);
-  size_t hint = 0;
-  for (double j = std::max(0.0, first - 1.0); j < kSpontaneousMaxSlot; ++j) {
-    const uint64_t slot = static_cast<uint64_t>(j);
-    const double start =
-        ClipTimeOfFixation(plan, SlotFixationTime(plan.seed, slot), &hint);
-    if (start >= to_s) break;
-    if (start >= from_s) {
-      blinks.push_back(SpontaneousBlinkAt(plan.seed, slot, start));
-    }
-  }
+  VisitSpontaneousBlinks(plan, from_s, to_s,
+                         [&](const Blink& b) { blinks.push_back(b); });
   return blinks;
+}
+
+void ForEachBlinkOverlapping(const BlinkPlan& plan, double from_s, double to_s,
+                             absl::FunctionRef<void(const Blink&)> visit) {
+  if (!plan.enabled || !(from_s <= to_s)) return;
+  // Gaze-evoked blinks are disjoint and in start order: from the last one
+  // started at or before from_s (it may still be running) on.
+  const std::ptrdiff_t g = internal::LastAtOrBefore(
+      plan.gaze_evoked, from_s, 0,
+      [](const GazeEvokedBlink& b) { return b.blink.start_s; });
+  for (size_t k = g < 0 ? 0 : static_cast<size_t>(g);
+       k < plan.gaze_evoked.size(); ++k) {
+    const Blink& b = plan.gaze_evoked[k].blink;
+    if (b.start_s > to_s) break;
+    if (b.end_s > from_s) visit(b);
+  }
+  // A spontaneous blink lasts at most kBlinkMaxDurationS, so one that
+  // overlaps the span started in [from_s - that, to_s].
+  VisitSpontaneousBlinks(plan, from_s - kBlinkMaxDurationS,
+                         std::nextafter(to_s, kInfinity), [&](const Blink& b) {
+                           if (b.end_s > from_s) visit(b);
+                         });
 }
 
 namespace {

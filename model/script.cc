@@ -699,9 +699,10 @@ struct ScriptCursor {
   BlinkCursor blinks;
 };
 
-// The frame at clip time t, index left for the caller.
+// The frame at clip time t, index left for the caller; the eyelid's
+// closure only if `lids` (EvaluateScriptFrames fills it per run).
 inline void EvaluateScript(const ScriptPlan& plan, double t, Frame* f,
-                           ScriptCursor* cursor) {
+                           ScriptCursor* cursor, bool lids = true) {
   f->time_s = t;
   const std::ptrdiff_t k = internal::LastAtOrBefore(
       plan.onsets_s, t, cursor->shift, [](double onset) { return onset; });
@@ -723,7 +724,8 @@ inline void EvaluateScript(const ScriptPlan& plan, double t, Frame* f,
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
     f->target_index = static_cast<uint32_t>(k);
   }
-  f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
+  if (lids)
+    f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
 }
 
 }  // namespace
@@ -860,8 +862,30 @@ void EvaluateScriptFrames(const ScriptPlan& plan, uint32_t first,
     f = Frame();
     f.index = first + static_cast<uint32_t>(i);
     EvaluateScript(plan, static_cast<double>(f.index) / plan.script.fps, &f,
-                   &cursor);
+                   &cursor, /*lids=*/false);
   }
+  // The lids are open (closure 0, as Frame() left it) outside the blinks
+  // that overlap the run, which are few (about one per 4 s): only the
+  // frames inside one ask EyelidClosureAt, which gives them the same bits
+  // as a frame evaluated alone. A frame inside two blinks is evaluated
+  // twice, to the same value.
+  if (!plan.blinks.enabled || out.empty()) return;
+  const double fps = plan.script.fps;
+  ForEachBlinkOverlapping(
+      plan.blinks, out.front().time_s, out.back().time_s,
+      [&](const Blink& blink) {
+        // The first frame at or after the blink's start: from one before
+        // floor(start * fps), whichever way that product rounds, on.
+        const double before = std::floor(blink.start_s * fps) - 1.0;
+        size_t i = before <= first ? 0 : static_cast<size_t>(before - first);
+        for (; i < out.size() && out[i].time_s < blink.end_s; ++i) {
+          Frame& f = out[i];
+          if (f.time_s >= blink.start_s) {
+            f.eyelid_closure =
+                EyelidClosureAt(plan.blinks, f.time_s, &cursor.blinks);
+          }
+        }
+      });
 }
 
 }  // namespace headeye

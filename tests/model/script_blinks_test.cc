@@ -386,5 +386,90 @@ TEST(BlinkCursorTest, CursorSharedBetweenPlansSameClosure) {
   EXPECT_GT(differ, 100);
 }
 
+// The blinks ForEachBlinkOverlapping visits, in the order it visits them.
+std::vector<Blink> BlinksOverlapping(const BlinkPlan& plan, double from_s,
+                                     double to_s) {
+  std::vector<Blink> blinks;
+  ForEachBlinkOverlapping(plan, from_s, to_s,
+                          [&](const Blink& b) { blinks.push_back(b); });
+  return blinks;
+}
+
+// The lids outside every blink ForEachBlinkOverlapping visits are open, over a
+// whole busy script at 1000 fps in spans of several lengths, and the span's
+// blinks are exactly those of the plan (gaze-evoked and spontaneous) that
+// overlap it: what EvaluateScriptFrames relies on to skip the others.
+TEST(BlinksOverlappingTest, ClosureIsZeroOutsideTheBlinksOfTheSpan) {
+  for (uint64_t seed : {11u, 12u, 13u}) {
+    const ScriptPlan plan = ScriptPlanOf(Busy(seed));
+    const std::vector<Blink> all =
+        BlinksOverlapping(plan.blinks, 0.0, plan.end_time_s);
+    ASSERT_GT(all.size(), 100u);
+    EXPECT_EQ(all.size(), plan.blinks.gaze_evoked.size() +
+                              SpontaneousBlinksBetween(plan.blinks, -1.0,
+                                                       plan.end_time_s + 1e-9)
+                                  .size());
+    // Gaze-evoked first, then spontaneous, each in start order.
+    const size_t gaze = plan.blinks.gaze_evoked.size();
+    for (size_t k = 1; k < all.size(); ++k) {
+      if (k != gaze) {
+        ASSERT_LE(all[k - 1].start_s, all[k].start_s) << k;
+      }
+    }
+    int inside = 0;
+    for (uint32_t span : {1u, 37u, 256u, 5000u}) {
+      for (uint32_t first = 0; first < plan.frame_count; first += span) {
+        const uint32_t last = std::min(first + span, plan.frame_count) - 1;
+        const double from = first / plan.script.fps;
+        const double to = last / plan.script.fps;
+        const std::vector<Blink> blinks =
+            BlinksOverlapping(plan.blinks, from, to);
+        for (const Blink& b : blinks) {
+          ASSERT_LE(b.start_s, to);
+          ASSERT_GT(b.end_s, from);
+        }
+        for (uint32_t i = first; i <= last; ++i) {
+          const double t = i / plan.script.fps;
+          const bool in_one = std::any_of(
+              blinks.begin(), blinks.end(),
+              [t](const Blink& b) { return b.start_s <= t && t < b.end_s; });
+          inside += in_one;
+          if (!in_one) {
+            ASSERT_EQ(EyelidClosureAt(plan.blinks, t), 0.0) << t;
+          }
+        }
+      }
+    }
+    EXPECT_GT(inside, 10000);
+  }
+  GazeScript off = Busy(11);
+  off.blinks = false;
+  EXPECT_TRUE(BlinksOverlapping(ScriptPlanOf(off).blinks, 0.0, 100.0).empty());
+  const ScriptPlan plan = ScriptPlanOf(Busy(11));
+  EXPECT_TRUE(BlinksOverlapping(plan.blinks, 2.0, 1.0).empty());
+}
+
+// Frames evaluated in runs (which ask for the closure only inside a blink)
+// carry the same closure, to the bit, as the closure asked for each frame.
+TEST(BlinksOverlappingTest, RunsOfFramesHaveEachFramesOwnClosure) {
+  const ScriptPlan plan = ScriptPlanOf(Busy(12));
+  const uint32_t n = std::min<uint32_t>(plan.frame_count, 200000);
+  int closed = 0;
+  for (uint32_t chunk : {1u, 3u, 256u, 4096u}) {
+    std::vector<Frame> frames(chunk);
+    for (uint32_t first = 0; first < n; first += chunk) {
+      const uint32_t count = std::min(chunk, n - first);
+      EvaluateScriptFrames(plan, first, absl::MakeSpan(frames.data(), count));
+      for (uint32_t j = 0; j < count; ++j) {
+        const double expected =
+            EyelidClosureAt(plan.blinks, (first + j) / plan.script.fps);
+        ASSERT_EQ(frames[j].eyelid_closure, expected) << first + j;
+        closed += expected > 0.0;
+      }
+    }
+  }
+  EXPECT_GT(closed, 4000);
+}
+
 }  // namespace
 }  // namespace headeye

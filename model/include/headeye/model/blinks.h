@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/types/span.h"
 
 namespace headeye {
@@ -190,6 +191,16 @@ double FixationTimeAt(const BlinkPlan& plan, double time_s);
 // (for tests and tools; frames use EyelidClosureAt).
 std::vector<Blink> SpontaneousBlinksBetween(const BlinkPlan& plan,
                                             double from_s, double to_s);
+
+// Calls visit(b) for every blink b, gaze-evoked or spontaneous, that
+// overlaps clip time [from_s, to_s]: b.start_s <= to_s and b.end_s > from_s.
+// The gaze-evoked ones come first, then the spontaneous ones, each kind in
+// increasing start_s. Outside these blinks EyelidClosureAt is 0, so a run of
+// frames evaluates the closure only inside them (EvaluateScriptFrames).
+// O(log K + the blinks visited) and allocates nothing; visits none when
+// blinks are off or from_s > to_s.
+void ForEachBlinkOverlapping(const BlinkPlan& plan, double from_s, double to_s,
+                             absl::FunctionRef<void(const Blink&)> visit);
 
 // Where the previous EyelidClosureAt landed in the plan's vectors, so that
 // a run of nearby, increasing times (a stream of frames) finds its place in
