@@ -45,6 +45,9 @@ ABSL_FLAG(int, memory_quota_mib, headeye::server::kDefaultMemoryQuotaMib,
           "oversized request costs. [1, 1048576].");
 ABSL_FLAG(int, max_threads, headeye::server::kDefaultMaxThreads,
           "gRPC resource quota for threads. [4, 65536].");
+ABSL_FLAG(int, heap_retain_mib, headeye::server::kDefaultHeapRetainMib,
+          "Freed heap memory each malloc arena keeps for reuse instead of "
+          "returning it to the kernel, MiB; 0 = glibc's defaults. [0, 2047].");
 ABSL_FLAG(absl::Duration, max_connection_idle,
           headeye::server::kDefaultMaxConnectionIdle,
           "A connection with no call for this long is closed (GOAWAY), e.g. "
@@ -250,6 +253,7 @@ int main(int argc, char** argv) {
       absl::GetFlag(FLAGS_max_receive_message_bytes);
   options.memory_quota_mib = absl::GetFlag(FLAGS_memory_quota_mib);
   options.max_threads = absl::GetFlag(FLAGS_max_threads);
+  options.heap_retain_mib = absl::GetFlag(FLAGS_heap_retain_mib);
   options.max_connection_idle = absl::GetFlag(FLAGS_max_connection_idle);
   options.keepalive_time = absl::GetFlag(FLAGS_keepalive_time);
   options.keepalive_timeout = absl::GetFlag(FLAGS_keepalive_timeout);

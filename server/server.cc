@@ -18,6 +18,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "common/atomic_file.h"
+#include "common/heap.h"
 #include "grpc/health/v1/health.pb.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -277,6 +278,14 @@ int RunServer(const ServerOptions& options,
     Log(spdlog::level::err, server.status().message());
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
+  // --heap_retain_mib (server_options.h), for the whole process. A
+  // sanitizer's allocator refuses it, which only costs speed.
+  const std::string heap_retain =
+      options.heap_retain_mib == 0 ? "0 (glibc's defaults)"
+      : RetainFreedHeap(options.heap_retain_mib)
+          ? absl::StrCat(options.heap_retain_mib)
+          : absl::StrCat(options.heap_retain_mib,
+                         " (not applied: the allocator refused)");
   const std::string address = BoundAddress(options.listen, (*server)->port());
   const std::string security =
       options.tls_cert.empty()
@@ -300,7 +309,8 @@ int RunServer(const ServerOptions& options,
           " max_calls_total=", options.max_calls_total,
           " max_receive_message_bytes=", options.max_receive_message_bytes,
           " memory_quota_mib=", options.memory_quota_mib,
-          " max_threads=", options.max_threads, " max_connection_idle=",
+          " max_threads=", options.max_threads,
+          " heap_retain_mib=", heap_retain, " max_connection_idle=",
           DurationOrNever(options.max_connection_idle, "unlimited"),
           " keepalive_time=", absl::FormatDuration(options.keepalive_time),
           " keepalive_timeout=",

@@ -83,6 +83,11 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
     return s;
   }
   if (absl::Status s =
+          CheckIntRange("--heap_retain_mib", options.heap_retain_mib, 0, 2047);
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s =
           CheckDuration("--max_connection_idle", options.max_connection_idle,
                         absl::Milliseconds(1), /*zero_allowed=*/true, "120s");
       !s.ok()) {

@@ -54,6 +54,18 @@ inline constexpr int kDefaultMemoryQuotaMib = 2;
 // --max_threads: gRPC's ResourceQuota thread limit (its pollers and
 // executor threads).
 inline constexpr int kDefaultMaxThreads = 64;
+// --heap_retain_mib: freed heap memory each of glibc malloc's arenas keeps
+// for reuse instead of returning it to the kernel (M_TRIM_THRESHOLD), with
+// blocks below 4 MiB taken from the heap rather than mmap'ed
+// (M_MMAP_THRESHOLD). At glibc's defaults (128 KiB, then adjusted) the
+// buffers of streamed chunks are handed back and faulted in again over and
+// over: at 64 a saturated server streams 3-8 % more script frames per
+// CPU-second, and a reading client with the same setting more than twice
+// as many (docs/performance.md, "The allocator"). The cost is that the
+// resident set stays near its peak after a burst, by at most this much per
+// arena. 0 leaves glibc's defaults; at most 2047 (mallopt takes an int of
+// bytes).
+inline constexpr int kDefaultHeapRetainMib = 64;
 // --max_connection_idle: a connection without calls for this long is
 // closed (GOAWAY). 0 = never.
 inline constexpr int kDefaultMaxConnectionIdleSeconds = 120;
@@ -118,6 +130,7 @@ struct ServerOptions {
   // gRPC ResourceQuota: memory in MiB, [1, 1048576]; threads, [4, 65536].
   int memory_quota_mib = kDefaultMemoryQuotaMib;
   int max_threads = kDefaultMaxThreads;
+  int heap_retain_mib = kDefaultHeapRetainMib;
   // Idle connection timeout, 0 (never) or [1ms, 596h].
   absl::Duration max_connection_idle = kDefaultMaxConnectionIdle;
   // Server keepalive pings: interval [1s, 596h] and ack timeout

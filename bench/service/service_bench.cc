@@ -57,6 +57,7 @@
 #include "bench/support/server_child.h"
 #include "common/atomic_file.h"
 #include "common/flag_names.h"
+#include "common/heap.h"
 #include "grpcpp/grpcpp.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
@@ -89,6 +90,11 @@ ABSL_FLAG(std::string, server_binary, HEADEYE_SERVER_PATH,
           "The headeye-server binary for the service target.");
 ABSL_FLAG(bool, pin, true,
           "Pin the server to CPU 1 and the client to CPU 0 (needs 2 CPUs).");
+ABSL_FLAG(int, heap_retain_mib, 64,
+          "Freed heap memory each malloc arena of this client and of the "
+          "floor keeps, MiB, as headeye-server's flag of that name and with "
+          "its default (server/server_options.h, kDefaultHeapRetainMib), "
+          "which the service target gets; 0 = glibc's defaults. [0, 2047].");
 // Internal: run the floor server in this process.
 ABSL_FLAG(std::string, serve_floor, "",
           "Internal: serve the floor, writing the bound port to this file.");
@@ -527,6 +533,8 @@ absl::StatusOr<TargetResult> RunTarget(const std::string& name,
         "/proc/self/exe",
         "--serve_floor=" + port_file,
         absl::StrCat("--floor_buffer_hint=", name == "floor"),
+        absl::StrCat("--heap_retain_mib=",
+                     absl::GetFlag(FLAGS_heap_retain_mib)),
         absl::StrCat("--angle=", request.angle_deg()),
         absl::StrCat("--display_time=", request.display_time_s()),
         absl::StrCat("--fps=", request.fps()),
@@ -725,6 +733,13 @@ int main(int argc, char** argv) {
   for (std::string& arg : args) arg_pointers.push_back(arg.data());
   absl::ParseCommandLine(static_cast<int>(arg_pointers.size()),
                          arg_pointers.data());
+  const int heap_retain_mib = absl::GetFlag(FLAGS_heap_retain_mib);
+  if (heap_retain_mib < 0 || heap_retain_mib > 2047) {
+    std::cerr << "--heap_retain_mib: must be in [0, 2047]; got "
+              << heap_retain_mib << "\n";
+    return 2;
+  }
+  headeye::RetainFreedHeap(heap_retain_mib);
   const std::string serve_floor = absl::GetFlag(FLAGS_serve_floor);
   if (!serve_floor.empty()) return headeye::bench::ServeFloor(serve_floor);
   return headeye::bench::Run();

@@ -290,5 +290,31 @@ TEST(LimitsTest, FrameCapIsAFlagWithTheContractsCeiling) {
   ExpectStillServes(server);
 }
 
+TEST(LimitsTest, HeapRetentionIsAFlagAndTheStartLineSaysWhatWasApplied) {
+  server::ServerOptions options;
+  EXPECT_EQ(options.heap_retain_mib, 64);
+  for (int bad : {-1, 2048}) {
+    options.heap_retain_mib = bad;
+    EXPECT_THAT(std::string(server::ValidateServerOptions(options).message()),
+                HasSubstr("--heap_retain_mib: must be in [0, 2047]; got " +
+                          std::to_string(bad)));
+  }
+  for (const char* flag : {"--heap_retain_mib=0", "--heap_retain_mib=64"}) {
+    ServerProcess server;
+    ASSERT_TRUE(server.Start({flag}));
+    ExpectStillServes(server);
+    const SubprocessResult exit = server.Stop(SIGTERM);
+    ASSERT_TRUE(exit.ok()) << exit.Describe();
+    // The sanitizers' allocators may refuse the setting (ASan's does), which
+    // the line then says.
+    const std::string applied = std::string(flag) == "--heap_retain_mib=0"
+                                    ? "heap_retain_mib=0 (glibc's defaults)"
+                                : kSanitizedAllocator
+                                    ? "heap_retain_mib=64"
+                                    : "heap_retain_mib=64 max_connection_idle";
+    EXPECT_THAT(exit.stderr_text, HasSubstr(applied)) << flag;
+  }
+}
+
 }  // namespace
 }  // namespace headeye::testing
