@@ -12,7 +12,9 @@ namespace headeye {
 bool RetainFreedHeap(int mib) {
   if (mib <= 0) return true;
   constexpr int kMaxMib = 2047;  // mallopt takes the bytes as an int.
-  constexpr int kMmapThresholdBytes = 4 << 20;
+  // Above a script chunk's largest buffer (4096 frames, 528 KB), below
+  // the transient buffers of an oversized request, which go back at once.
+  constexpr int kMmapThresholdBytes = 1 << 20;
   const int bytes = std::min(mib, kMaxMib) << 20;
   return mallopt(M_TRIM_THRESHOLD, bytes) == 1 &&
          mallopt(M_MMAP_THRESHOLD, std::min(kMmapThresholdBytes, bytes)) == 1;

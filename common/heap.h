@@ -11,7 +11,7 @@
 namespace headeye {
 
 // Lets each malloc arena keep up to `mib` MiB (0 .. 2047) of freed heap
-// for reuse (M_TRIM_THRESHOLD) and serve blocks below min(4 MiB, that) from
+// for reuse (M_TRIM_THRESHOLD) and serve blocks below min(1 MiB, that) from
 // the heap (M_MMAP_THRESHOLD), for the whole process. At glibc's defaults
 // (128 KiB, adjusted as blocks come and go) a stream's buffers of tens of
 // kilobytes are returned and faulted in again over and over, which cost a

@@ -56,7 +56,7 @@ inline constexpr int kDefaultMemoryQuotaMib = 2;
 inline constexpr int kDefaultMaxThreads = 64;
 // --heap_retain_mib: freed heap memory each of glibc malloc's arenas keeps
 // for reuse instead of returning it to the kernel (M_TRIM_THRESHOLD), with
-// blocks below 4 MiB taken from the heap rather than mmap'ed
+// blocks below 1 MiB taken from the heap rather than mmap'ed
 // (M_MMAP_THRESHOLD). At glibc's defaults (128 KiB, then adjusted) the
 // buffers of streamed chunks are handed back and faulted in again over and
 // over: at 64 a saturated server streams 3-8 % more script frames per

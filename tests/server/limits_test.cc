@@ -63,7 +63,7 @@ TEST(LimitsTest, RequestOverTheMessageLimitIsRefusedBeforeParsing) {
   EXPECT_EQ(through.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 }
 
-TEST(LimitsTest, A100MiBRequestCostsLessThan5MBOfServerMemory) {
+TEST(LimitsTest, A100MiBRequestCostsLessThan8MBOfServerMemory) {
   ServerProcess server;
   ASSERT_TRUE(server.Start());
   // Warm up: a call on the same kind of connection, so the baseline holds
@@ -81,7 +81,11 @@ TEST(LimitsTest, A100MiBRequestCostsLessThan5MBOfServerMemory) {
   const long after = PeakRssKib(server.process().pid());
   // The production bound is for the production build; the sanitizers'
   // allocators (ASan's quarantine and padding, TSan's shadow) get more.
-  constexpr long kBoundKib = kSanitizedAllocator ? 16 * 1000 : 5 * 1000;
+  // Measured growth, eight runs each: 1.7-4.4 MB with glibc's heap defaults,
+  // 2.1-5.2 MB with the server's default --heap_retain_mib=64 (the freed
+  // read buffers stay in the heap); without the memory quota it would be
+  // about the message, 100 MB.
+  constexpr long kBoundKib = kSanitizedAllocator ? 16 * 1000 : 8 * 1000;
   EXPECT_LT(after - before, kBoundKib)
       << "peak RSS " << before << " KiB -> " << after << " KiB";
   ExpectStillServes(server);
