@@ -15,7 +15,7 @@ namespace headeye {
 // the heap (M_MMAP_THRESHOLD), for the whole process. At glibc's defaults
 // (128 KiB, adjusted as blocks come and go) a stream's buffers of tens of
 // kilobytes are returned and faulted in again over and over, which cost a
-// saturated server 3-8 % of its frames and the bench's reading client more
+// saturated server 4-11 % of its frames and the bench's reading client more
 // than half of them (docs/performance.md, "The allocator"). mib = 0 changes
 // nothing and returns true; otherwise false when the allocator refuses (the
 // sanitizers' allocators do), which only costs speed. Call it before the

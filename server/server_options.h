@@ -59,7 +59,7 @@ inline constexpr int kDefaultMaxThreads = 64;
 // blocks below 1 MiB taken from the heap rather than mmap'ed
 // (M_MMAP_THRESHOLD). At glibc's defaults (128 KiB, then adjusted) the
 // buffers of streamed chunks are handed back and faulted in again over and
-// over: at 64 a saturated server streams 3-8 % more script frames per
+// over: at 64 a saturated server streams 4-11 % more script frames per
 // CPU-second, and a reading client with the same setting more than twice
 // as many (docs/performance.md, "The allocator"). The cost is that the
 // resident set stays near its peak after a burst, by at most this much per
