@@ -724,8 +724,9 @@ inline void EvaluateScript(const ScriptPlan& plan, double t, Frame* f,
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
     f->target_index = static_cast<uint32_t>(k);
   }
-  if (lids)
+  if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
+  }
 }
 
 }  // namespace

@@ -130,6 +130,8 @@ struct ServerOptions {
   // gRPC ResourceQuota: memory in MiB, [1, 1048576]; threads, [4, 65536].
   int memory_quota_mib = kDefaultMemoryQuotaMib;
   int max_threads = kDefaultMaxThreads;
+  // Freed heap each malloc arena keeps, MiB, [0, 2047]; 0 = glibc's
+  // defaults.
   int heap_retain_mib = kDefaultHeapRetainMib;
   // Idle connection timeout, 0 (never) or [1ms, 596h].
   absl::Duration max_connection_idle = kDefaultMaxConnectionIdle;
