@@ -17,8 +17,9 @@ namespace headeye {
 // kilobytes are returned and faulted in again over and over, which cost a
 // saturated server 4-11 % of its frames and the bench's reading client more
 // than half of them (docs/performance.md, "The allocator"). mib = 0 changes
-// nothing and returns true; otherwise false when the allocator refuses (the
-// sanitizers' allocators do), which only costs speed. Call it before the
+// nothing and returns true; otherwise false when the allocator refuses
+// (ASan's does; under TSan glibc takes the setting, which TSan's own
+// allocator then ignores), which only costs speed. Call it before the
 // threads start.
 bool RetainFreedHeap(int mib);
 

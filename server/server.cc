@@ -278,8 +278,8 @@ int RunServer(const ServerOptions& options,
     Log(spdlog::level::err, server.status().message());
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
-  // --heap_retain_mib (server_options.h), for the whole process. A
-  // sanitizer's allocator refuses it, which only costs speed.
+  // --heap_retain_mib (server_options.h), for the whole process. ASan's
+  // allocator refuses it, which only costs speed.
   const std::string heap_retain =
       options.heap_retain_mib == 0 ? "0 (glibc's defaults)"
       : RetainFreedHeap(options.heap_retain_mib)
