@@ -11,11 +11,10 @@ namespace headeye {
 
 bool RetainFreedHeap(int mib) {
   if (mib <= 0) return true;
-  constexpr int kMaxMib = 2047;  // mallopt takes the bytes as an int.
   // Above a script chunk's largest buffer (4096 frames, 528 KB), below
   // the transient buffers of an oversized request, which go back at once.
   constexpr int kMmapThresholdBytes = 1 << 20;
-  const int bytes = std::min(mib, kMaxMib) << 20;
+  const int bytes = std::min(mib, kMaxHeapRetainMib) << 20;
   return mallopt(M_TRIM_THRESHOLD, bytes) == 1 &&
          mallopt(M_MMAP_THRESHOLD, std::min(kMmapThresholdBytes, bytes)) == 1;
 }

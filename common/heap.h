@@ -10,7 +10,14 @@
 
 namespace headeye {
 
-// Lets each malloc arena keep up to `mib` MiB (0 .. 2047) of freed heap
+// The programs' default for RetainFreedHeap (headeye-server's and the
+// service bench's --heap_retain_mib), and the most it takes: mallopt takes
+// the bytes as an int.
+inline constexpr int kDefaultHeapRetainMib = 64;
+inline constexpr int kMaxHeapRetainMib = 2047;
+
+// Lets each malloc arena keep up to `mib` MiB (0 .. kMaxHeapRetainMib) of
+// freed heap
 // for reuse (M_TRIM_THRESHOLD) and serve blocks below min(1 MiB, that) from
 // the heap (M_MMAP_THRESHOLD), for the whole process. At glibc's defaults
 // (128 KiB, adjusted as blocks come and go) a stream's buffers of tens of

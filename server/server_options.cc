@@ -82,8 +82,8 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
       !s.ok()) {
     return s;
   }
-  if (absl::Status s =
-          CheckIntRange("--heap_retain_mib", options.heap_retain_mib, 0, 2047);
+  if (absl::Status s = CheckIntRange(
+          "--heap_retain_mib", options.heap_retain_mib, 0, kMaxHeapRetainMib);
       !s.ok()) {
     return s;
   }

@@ -18,6 +18,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "common/heap.h"
 #include "spdlog/common.h"
 
 namespace headeye::server {
@@ -65,7 +66,7 @@ inline constexpr int kDefaultMaxThreads = 64;
 // resident set stays near its peak after a burst, by at most this much per
 // arena. 0 leaves glibc's defaults; at most 2047 (mallopt takes an int of
 // bytes).
-inline constexpr int kDefaultHeapRetainMib = 64;
+inline constexpr int kDefaultHeapRetainMib = headeye::kDefaultHeapRetainMib;
 // --max_connection_idle: a connection without calls for this long is
 // closed (GOAWAY). 0 = never.
 inline constexpr int kDefaultMaxConnectionIdleSeconds = 120;

@@ -90,11 +90,11 @@ ABSL_FLAG(std::string, server_binary, HEADEYE_SERVER_PATH,
           "The headeye-server binary for the service target.");
 ABSL_FLAG(bool, pin, true,
           "Pin the server to CPU 1 and the client to CPU 0 (needs 2 CPUs).");
-ABSL_FLAG(int, heap_retain_mib, 64,
+ABSL_FLAG(int, heap_retain_mib, headeye::kDefaultHeapRetainMib,
           "Freed heap memory each malloc arena of this client and of the "
           "floor keeps, MiB, as headeye-server's flag of that name and with "
-          "its default (server/server_options.h, kDefaultHeapRetainMib), "
-          "which the service target gets; 0 = glibc's defaults. [0, 2047].");
+          "its default, which the service target gets; 0 = glibc's "
+          "defaults. [0, 2047].");
 // Internal: run the floor server in this process.
 ABSL_FLAG(std::string, serve_floor, "",
           "Internal: serve the floor, writing the bound port to this file.");
@@ -734,9 +734,10 @@ int main(int argc, char** argv) {
   absl::ParseCommandLine(static_cast<int>(arg_pointers.size()),
                          arg_pointers.data());
   const int heap_retain_mib = absl::GetFlag(FLAGS_heap_retain_mib);
-  if (heap_retain_mib < 0 || heap_retain_mib > 2047) {
-    std::cerr << "--heap_retain_mib: must be in [0, 2047]; got "
-              << heap_retain_mib << "\n";
+  if (heap_retain_mib < 0 || heap_retain_mib > headeye::kMaxHeapRetainMib) {
+    std::cerr << "--heap_retain_mib: must be in [0, "
+              << headeye::kMaxHeapRetainMib << "]; got " << heap_retain_mib
+              << "\n";
     return 2;
   }
   headeye::RetainFreedHeap(heap_retain_mib);
