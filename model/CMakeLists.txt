@@ -2,6 +2,7 @@
 # protobuf), so that an engine can evaluate plans and frames in-process.
 add_library(headeye_model
   blinks.cc
+  clip.cc
   frame.cc
   numbers.cc
   pitch.cc

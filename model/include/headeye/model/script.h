@@ -119,6 +119,11 @@ std::string TargetFieldPath(size_t k, const char* field);
 absl::Status ValidateGazeScript(
     const GazeScript& script, const ModelTables& tables = DefaultModelTables());
 
+// The single shift `request` as a one-target script: the target at onset 0
+// with the request's angle and display time, from rest, at its fps and
+// mode. Clip::Make of it gives Synthesize's frames to the bit (clip.h).
+GazeScript SingleShift(const GazeRequest& request);
+
 // NATURAL's continuation of the motion in flight at a shift's onset
 // (behaviour-spec 2.4 and N3; docs/model.md, "Gaze scripts"). Head and
 // desired gaze are each the previous motion braked to rest plus the new
