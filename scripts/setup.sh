@@ -46,8 +46,8 @@ test_packages=(
   buildah podman debootstrap
   # The hardening suites: certificates for the TLS tests, the reference
   # Prometheus parser for the metrics test, clang and libFuzzer for
-  # scripts/fuzz.sh.
-  openssl python3-prometheus-client clang-14 libclang-rt-14-dev
+  # scripts/fuzz.sh; clang-format for scripts/check-format.sh.
+  openssl python3-prometheus-client clang-14 libclang-rt-14-dev clang-format
 )
 packages=("${main_packages[@]}")
 [ "$profile" = all ] && packages+=("${test_packages[@]}")

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Runs every test from a fresh checkout: installs what is missing, builds,
+# Runs every test from a fresh checkout: installs what is missing, checks
+# the C++ is clang-formatted (scripts/check-format.sh) and the protos keep
+# the v1 wire contract (scripts/check-proto-compat.sh), builds,
 # runs the GoogleTest/ctest suites (unit, CLI, integration against the real
 # server, consumers of the exported files), builds the container image and
 # serves from it (deploy/test-image.sh), then runs the bounded sanitizer
@@ -14,6 +16,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+scripts/check-format.sh
+scripts/check-proto-compat.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j2 --timeout 600)
 if [ "${HEADEYE_SKIP_IMAGE_TEST:-0}" != 1 ]; then
