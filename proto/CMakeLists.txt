@@ -132,11 +132,11 @@ target_link_libraries(headeye_model_file_proto PUBLIC protobuf::libprotobuf)
 
 add_library(headeye_model_file model_file.cc)
 add_library(headeye::model_file ALIAS headeye_model_file)
-# Installed as include/headeye/proto/model_file.h, found as
-# "proto/model_file.h" as in the build tree.
+# Installed as include/headeye/proto/model_file.h: "proto/model_file.h" in
+# the build tree, "headeye/proto/model_file.h" for installed consumers.
 target_include_directories(headeye_model_file PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/headeye>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(headeye_model_file PROPERTIES EXPORT_NAME model_file)
 target_link_libraries(headeye_model_file
   PUBLIC headeye_model_file_proto headeye::model absl::status absl::statusor

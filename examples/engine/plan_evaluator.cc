@@ -4,7 +4,7 @@
 // The reference plan evaluator: docs/model-spec.md sections 4 and 5 on the
 // parts of a GazePlan.
 
-#include "examples/engine/plan_evaluator.h"
+#include "plan_evaluator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -87,25 +87,25 @@ std::string CheckPart(const Part& part, const char* name, bool moving) {
 
 }  // namespace
 
-bool ModeFromName(std::string_view name, Mode* mode) {
+bool PlanModeFromName(std::string_view name, PlanMode* mode) {
   if (name == "SYNTHESIS_MODE_GAZE_LOCKED") {
-    *mode = Mode::kGazeLocked;
+    *mode = PlanMode::kGazeLocked;
     return true;
   }
   if (name == "SYNTHESIS_MODE_PAPER") {
-    *mode = Mode::kPaper;
+    *mode = PlanMode::kPaper;
     return true;
   }
   return false;
 }
 
-bool ModeFromNumber(int number, Mode* mode) {
+bool PlanModeFromNumber(int number, PlanMode* mode) {
   switch (number) {
     case 1:
-      *mode = Mode::kGazeLocked;
+      *mode = PlanMode::kGazeLocked;
       return true;
     case 2:
-      *mode = Mode::kPaper;
+      *mode = PlanMode::kPaper;
       return true;
     default:
       return false;
@@ -113,7 +113,7 @@ bool ModeFromNumber(int number, Mode* mode) {
 }
 
 std::string CheckPlan(const Plan& plan) {
-  if (plan.mode != Mode::kGazeLocked && plan.mode != Mode::kPaper) {
+  if (plan.mode != PlanMode::kGazeLocked && plan.mode != PlanMode::kPaper) {
     return "mode must be SYNTHESIS_MODE_GAZE_LOCKED or SYNTHESIS_MODE_PAPER";
   }
   if (!Finite(plan.fps) || plan.fps <= 0) {
@@ -147,7 +147,7 @@ std::string CheckPlan(const Plan& plan) {
     return "head_share must be a finite number in [0, 1]; got " +
            Number(plan.head_share);
   }
-  if (plan.mode == Mode::kGazeLocked &&
+  if (plan.mode == PlanMode::kGazeLocked &&
       (!Finite(plan.oculomotor_range_deg) || plan.oculomotor_range_deg <= 0)) {
     return "oculomotor_range_deg must be a finite number > 0 degrees; got " +
            Number(plan.oculomotor_range_deg);
@@ -162,7 +162,7 @@ Pose Evaluate(const Plan& plan, double t) {
 
   Pose pose;
   pose.head_yaw_deg = plan.head_movement.amplitude_deg * head.value;
-  if (plan.mode == Mode::kPaper) {
+  if (plan.mode == PlanMode::kPaper) {
     // Section 4: E = s theta^E_2 P_saccade - s theta^E_3 P_vor; the plan's
     // amplitudes carry the signs (eye_vor's is -s theta^E_3).
     pose.eye_yaw_deg = plan.eye_saccade.amplitude_deg * saccade.value +

@@ -4,13 +4,20 @@
 // A reference evaluator of a headeye.v1 GazePlan, for game engines that call
 // Plan once per gaze shift and then compute each tick's pose locally instead
 // of streaming frames (docs/integration.md, "Evaluating a plan in the
-// engine"). Plain C++17, no dependencies: copy the two files into an engine.
+// engine"). Plain C++17, no dependencies: copy the two files into an engine
+// (the package installs them as share/headeye/engine/plan_evaluator.{h,cc};
+// the .cc includes the header by its bare name).
+//
+// Scope: ONE horizontal (yaw) gaze shift from rest, in GAZE_LOCKED or PAPER
+// mode, i.e. what the Plan RPC describes. It has no pitch, no blinks, no
+// eyelids and no second target. NATURAL mode and gaze scripts (several
+// targets, pitch, blinks) are not a function of this plan; stream those
+// (Synthesize, SynthesizeScript).
 //
 // The curves are those of docs/model-spec.md sections 4 (PAPER) and 5
 // (GAZE_LOCKED), written from the spec: the plan already holds every part's
 // timing, signed amplitude and shape, so evaluation is a few comparisons and
-// one shape function per moving part. NATURAL mode and gaze scripts are not
-// a function of this plan; stream those (Synthesize, SynthesizeScript).
+// one shape function per moving part.
 //
 // Filling the structs: each field mirrors the GazePlan field of the same
 // name (proto3 JSON spells it in lowerCamelCase: eyeSaccade.startS,
@@ -29,15 +36,19 @@
 
 namespace headeye::engine {
 
-// GazePlan's SynthesisMode, for the two modes a plan can be evaluated in.
-enum class Mode { kGazeLocked, kPaper };
+// The two GazePlan modes this evaluator can evaluate: a type of its own
+// (not the model library's SynthesisMode, not an int), so that a mode from
+// elsewhere cannot be passed without a conversion the reader sees. Its
+// values are the wire's SynthesisMode numbers, so a cast from a proto
+// number that PlanModeFromNumber accepted means the same mode.
+enum class PlanMode : int { kGazeLocked = 1, kPaper = 2 };
 
 // The mode of a plan from its proto3 JSON name ("SYNTHESIS_MODE_PAPER") or
-// its number (2). False for every other value, including
-// SYNTHESIS_MODE_NATURAL (3), whose curves are not a function of the plan;
-// a plan never reports UNSPECIFIED.
-bool ModeFromName(std::string_view name, Mode* mode);
-bool ModeFromNumber(int number, Mode* mode);
+// its wire number (2). False, leaving *mode as it was, for every other
+// value, including SYNTHESIS_MODE_NATURAL (3), whose curves are not a
+// function of the plan; a plan never reports UNSPECIFIED (0).
+bool PlanModeFromName(std::string_view name, PlanMode* mode);
+bool PlanModeFromNumber(int number, PlanMode* mode);
 
 // ShapeConstants: g(u) = e^(a (u - 1)) * sin(pi u / 2)^b for u in [0, 1]
 // (model-spec D4); b > 0 so that g(0) = 0, and g(1) = 1.
@@ -60,7 +71,7 @@ struct Part {
 
 // The GazePlan fields the curves need.
 struct Plan {
-  Mode mode = Mode::kGazeLocked;
+  PlanMode mode = PlanMode::kGazeLocked;
   // Frame rate, Hz, (0, 1000]: frame i is at i / fps seconds.
   double fps = 0.0;
   // N: frames 0 .. N-1 exist; the clip lasts end_time_s seconds.

@@ -12,7 +12,8 @@ add_dependencies(headeye_python_client_test headeye_python_stubs)
 
 # The evaluator is dependency-free C++17; the library is only for its test.
 add_library(headeye_engine_example ${PROJECT_SOURCE_DIR}/examples/engine/plan_evaluator.cc)
-target_include_directories(headeye_engine_example PUBLIC ${PROJECT_SOURCE_DIR})
+# Included as "plan_evaluator.h", as an engine that copied the two files does.
+target_include_directories(headeye_engine_example PUBLIC ${PROJECT_SOURCE_DIR}/examples/engine)
 headeye_test(plan_evaluator_test LABEL examples SOURCES plan_evaluator_test.cc
   LIBS headeye_engine_example headeye::wire nlohmann_json::nlohmann_json)
 

@@ -9,12 +9,13 @@
 // between frames are compared with EvaluateAt / EvaluateFrame, in both
 // modes, over a sweep of angles, display times and frame rates.
 
-#include "examples/engine/plan_evaluator.h"
+#include "plan_evaluator.h"
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "google/protobuf/util/json_util.h"
@@ -69,7 +70,7 @@ engine::Part PartFromJson(const json& plan, const char* camel,
   const json object = json::parse(text);
   const json* mode = Field(object, "mode", "mode");
   if (mode == nullptr || !mode->is_string() ||
-      !engine::ModeFromName(mode->get<std::string>(), &plan->mode)) {
+      !engine::PlanModeFromName(mode->get<std::string>(), &plan->mode)) {
     return ::testing::AssertionFailure() << "no usable mode in " << text;
   }
   plan->fps = Number(object, "fps", "fps");
@@ -145,7 +146,7 @@ Frame AsFrame(const engine::Pose& pose, uint32_t index, double time_s) {
 // the spec's numbers rather than the library.
 engine::Plan Figure9PaperPlan() {
   engine::Plan plan;
-  plan.mode = engine::Mode::kPaper;
+  plan.mode = engine::PlanMode::kPaper;
   plan.fps = 30;
   plan.frame_count = 61;
   plan.end_time_s = 2.0;
@@ -165,25 +166,37 @@ engine::Plan Figure9PaperPlan() {
 // --- Invalid input first. ---
 
 TEST(PlanEvaluatorTest, ModesOutsideThePlansEvaluableOnesAreRefused) {
-  engine::Mode mode = engine::Mode::kPaper;
-  EXPECT_TRUE(engine::ModeFromName("SYNTHESIS_MODE_GAZE_LOCKED", &mode));
-  EXPECT_EQ(mode, engine::Mode::kGazeLocked);
-  EXPECT_TRUE(engine::ModeFromName("SYNTHESIS_MODE_PAPER", &mode));
-  EXPECT_EQ(mode, engine::Mode::kPaper);
+  engine::PlanMode mode = engine::PlanMode::kPaper;
+  EXPECT_TRUE(engine::PlanModeFromName("SYNTHESIS_MODE_GAZE_LOCKED", &mode));
+  EXPECT_EQ(mode, engine::PlanMode::kGazeLocked);
+  EXPECT_TRUE(engine::PlanModeFromName("SYNTHESIS_MODE_PAPER", &mode));
+  EXPECT_EQ(mode, engine::PlanMode::kPaper);
   for (const char* name :
        {"", "PAPER", "GAZE_LOCKED", "synthesis_mode_paper",
         "SYNTHESIS_MODE_UNSPECIFIED", "SYNTHESIS_MODE_NATURAL"}) {
-    mode = engine::Mode::kPaper;
-    EXPECT_FALSE(engine::ModeFromName(name, &mode)) << name;
+    mode = engine::PlanMode::kPaper;
+    EXPECT_FALSE(engine::PlanModeFromName(name, &mode)) << name;
+    EXPECT_EQ(mode, engine::PlanMode::kPaper) << name;
   }
-  EXPECT_TRUE(engine::ModeFromNumber(1, &mode));
-  EXPECT_EQ(mode, engine::Mode::kGazeLocked);
-  EXPECT_TRUE(engine::ModeFromNumber(2, &mode));
-  EXPECT_EQ(mode, engine::Mode::kPaper);
+  EXPECT_TRUE(engine::PlanModeFromNumber(1, &mode));
+  EXPECT_EQ(mode, engine::PlanMode::kGazeLocked);
+  EXPECT_TRUE(engine::PlanModeFromNumber(2, &mode));
+  EXPECT_EQ(mode, engine::PlanMode::kPaper);
   for (int number : {0, 3, -1, 4}) {
-    EXPECT_FALSE(engine::ModeFromNumber(number, &mode)) << number;
+    EXPECT_FALSE(engine::PlanModeFromNumber(number, &mode)) << number;
+    EXPECT_EQ(mode, engine::PlanMode::kPaper) << number;
   }
 }
+
+// The evaluator's mode is its own type: neither the model's SynthesisMode
+// nor an int converts to it unseen, and its values are the wire's numbers.
+static_assert(!std::is_convertible_v<SynthesisMode, engine::PlanMode>);
+static_assert(!std::is_convertible_v<engine::PlanMode, SynthesisMode>);
+static_assert(!std::is_convertible_v<int, engine::PlanMode>);
+static_assert(static_cast<int>(engine::PlanMode::kGazeLocked) ==
+              v1::SYNTHESIS_MODE_GAZE_LOCKED);
+static_assert(static_cast<int>(engine::PlanMode::kPaper) ==
+              v1::SYNTHESIS_MODE_PAPER);
 
 TEST(PlanEvaluatorTest, CheckPlanNamesTheBadFieldAndItsRange) {
   ASSERT_EQ(engine::CheckPlan(Figure9PaperPlan()), "");
@@ -226,7 +239,7 @@ TEST(PlanEvaluatorTest, CheckPlanNamesTheBadFieldAndItsRange) {
        "head_share must be"},
       {"OMR 0 in GAZE_LOCKED",
        [](engine::Plan* p) {
-         p->mode = engine::Mode::kGazeLocked;
+         p->mode = engine::PlanMode::kGazeLocked;
          p->oculomotor_range_deg = 0;
        },
        "oculomotor_range_deg must be"},
@@ -289,7 +302,7 @@ TEST(PlanEvaluatorTest, GazeLockedHoldsTheGazeAndTheEyeRange) {
   // The figure-9 timing in GAZE_LOCKED (section 5), by hand: the desired
   // gaze runs to 55 along the saccade, the head to r * 55.
   engine::Plan plan = Figure9PaperPlan();
-  plan.mode = engine::Mode::kGazeLocked;
+  plan.mode = engine::PlanMode::kGazeLocked;
   plan.eye_saccade.amplitude_deg = 55;
   plan.head_movement.amplitude_deg = plan.head_share * 55;
   plan.eye_vor.end_s = plan.head_movement.end_s;  // max(t_E3, t_H3) = t_H3.

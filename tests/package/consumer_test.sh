@@ -2,15 +2,21 @@
 # Copyright 2026 The headeye Authors.
 # SPDX-License-Identifier: Apache-2.0
 #
-# consumer_test.sh BUILD_DIR CONSUMER_SOURCE SERVER_BINARY CMAKE [SANITIZE]
-# Installs BUILD_DIR into a fresh prefix, builds the consumer project against
-# it and runs it against a headeye-server on a free loopback port. Exits
+# consumer_test.sh BUILD_DIR CONSUMERS_DIR SERVER_BINARY CMAKE [SANITIZE]
+# Installs BUILD_DIR into a fresh prefix, then builds against it, with
+# find_package(headeye) alone:
+#   CONSUMERS_DIR/model_consumer  the model component only, with Protobuf,
+#                                 gRPC and OpenSSL made unfindable; it runs
+#                                 a Clip in-process;
+#   CONSUMERS_DIR/consumer        every library; it runs against a
+#                                 headeye-server on a free loopback port;
+# and checks that an unknown component fails find_package, naming it. Exits
 # non-zero, saying which step failed, if any step does. SANITIZE is the
 # build's HEADEYE_SANITIZE ('' for none): libraries built with a sanitizer
 # need its runtime in whatever links them, so the consumer is built with
 # the same -fsanitize flags, as a user of such a build would.
 set -euo pipefail
-build_dir=$1 consumer=$2 server_bin=$3 cmake=$4 sanitize=${5:-}
+build_dir=$1 consumers=$2 server_bin=$3 cmake=$4 sanitize=${5:-}
 work=$(mktemp -d)
 server_pid=
 cleanup() {
@@ -23,30 +29,90 @@ step() { echo "consumer_test: $*"; }
 step "install into $work/prefix"
 "$cmake" --install "$build_dir" --prefix "$work/prefix" >"$work/install.log" ||
   { cat "$work/install.log"; exit 1; }
-for f in include/headeye/model/plan.h include/headeye/client/client.h \
+for f in include/headeye/model/clip.h include/headeye/client/client.h \
+         include/headeye/proto/model_file.h include/headeye/v1/model_file.pb.h \
          include/headeye/export/frame_writer.h include/headeye/plot/plot.h \
          include/headeye/v1/headeye.grpc.pb.h share/headeye/proto/headeye/v1/headeye.proto \
          lib/cmake/headeye/headeyeConfig.cmake lib/cmake/headeye/headeyeConfigVersion.cmake \
+         lib/cmake/headeye/headeye-model-targets.cmake \
+         share/headeye/engine/plan_evaluator.h share/headeye/engine/plan_evaluator.cc \
+         share/headeye/python/headeye_client.py share/headeye/python/generate_stubs.sh \
+         share/headeye/python/headeye/v1/headeye_pb2.py \
+         share/headeye/python/headeye/v1/headeye_pb2_grpc.py \
          bin/headeye bin/headeye-server; do
   [ -e "$work/prefix/$f" ] || { echo "consumer_test: not installed: $f"; exit 1; }
 done
 # Nothing of the source or build tree may leak into the installed package.
-if grep -rqE "$(dirname "$consumer")|$build_dir" "$work/prefix/lib/cmake/headeye"; then
+source_tree=$(cd "$consumers/../.." && pwd)
+if grep -rqE "$source_tree|$build_dir" "$work/prefix/lib/cmake/headeye"; then
   echo "consumer_test: the installed CMake files point into the build or source tree:"
-  grep -rnE "$(dirname "$consumer")|$build_dir" "$work/prefix/lib/cmake/headeye" | head
+  grep -rnE "$source_tree|$build_dir" "$work/prefix/lib/cmake/headeye" | head
+  exit 1
+fi
+# Headers are found from <prefix>/include as "headeye/...", never from a
+# directory inside it, where their names could clash with a user's.
+if grep -rqE '/include/headeye' "$work/prefix/lib/cmake/headeye"; then
+  echo "consumer_test: a target puts a directory under include/ on the include path:"
+  grep -rnE '/include/headeye' "$work/prefix/lib/cmake/headeye" | head
   exit 1
 fi
 
-step "configure and build the consumer with find_package(headeye)"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
-"$cmake" -S "$consumer" -B "$work/consumer-build" "${generator[@]}" \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
-  ${sanitize:+-DCMAKE_CXX_FLAGS=-fsanitize=$sanitize} \
-  ${sanitize:+-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=$sanitize} >"$work/configure.log" 2>&1 ||
-  { cat "$work/configure.log"; exit 1; }
-"$cmake" --build "$work/consumer-build" -j2 >"$work/build.log" 2>&1 ||
-  { cat "$work/build.log"; exit 1; }
+# build NAME [CMAKE ARGS...]: configures and builds CONSUMERS_DIR/NAME.
+build() {
+  local name=$1
+  shift
+  "$cmake" -S "$consumers/$name" -B "$work/$name-build" "${generator[@]}" \
+    -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+    ${sanitize:+-DCMAKE_CXX_FLAGS=-fsanitize=$sanitize} \
+    ${sanitize:+-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=$sanitize} \
+    "$@" >"$work/$name-configure.log" 2>&1 ||
+    { cat "$work/$name-configure.log"; exit 1; }
+  "$cmake" --build "$work/$name-build" -j2 >"$work/$name-build.log" 2>&1 ||
+    { cat "$work/$name-build.log"; exit 1; }
+}
+
+step "the model alone: find_package(headeye COMPONENTS model) without Protobuf, gRPC, OpenSSL"
+build model_consumer -DCMAKE_DISABLE_FIND_PACKAGE_Protobuf=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_gRPC=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenSSL=ON
+if ldd "$work/model_consumer-build/headeye_model_consumer" | grep -qE 'libgrpc|libprotobuf|libcrypto'; then
+  echo "consumer_test: the model-only consumer links the RPC stack:"
+  ldd "$work/model_consumer-build/headeye_model_consumer" | grep -E 'libgrpc|libprotobuf|libcrypto'
+  exit 1
+fi
+out=$("$work/model_consumer-build/headeye_model_consumer")
+[ "$out" = "frames 121 gaze_end 54.12" ] ||
+  { echo "consumer_test: the model-only consumer printed '$out'"; exit 1; }
+
+step "an unknown component fails find_package, naming it"
+mkdir -p "$work/unknown"
+cat >"$work/unknown/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(headeye_unknown_component LANGUAGES CXX)
+find_package(headeye REQUIRED COMPONENTS model no_such_component)
+CMAKE
+if "$cmake" -S "$work/unknown" -B "$work/unknown-build" \
+    -DCMAKE_PREFIX_PATH="$work/prefix" >"$work/unknown.log" 2>&1; then
+  echo "consumer_test: find_package accepted an unknown component"; exit 1
+fi
+grep -q "no component no_such_component" "$work/unknown.log" ||
+  { cat "$work/unknown.log"; echo "consumer_test: the error does not name the component"; exit 1; }
+
+step "the installed plan evaluator compiles on its own (plain C++17)"
+"${CXX:-c++}" -std=c++17 -Wall -Wextra -Werror -c \
+  "$work/prefix/share/headeye/engine/plan_evaluator.cc" -o "$work/plan_evaluator.o" ||
+  { echo "consumer_test: the installed plan evaluator does not compile"; exit 1; }
+
+step "generate_stubs.sh from the installed prefix makes the installed stubs"
+bash "$work/prefix/share/headeye/python/generate_stubs.sh" "$work/stubs" >/dev/null
+for f in headeye_pb2.py headeye_pb2_grpc.py; do
+  cmp -s "$work/stubs/headeye/v1/$f" "$work/prefix/share/headeye/python/headeye/v1/$f" ||
+    { echo "consumer_test: generate_stubs.sh made a different $f"; exit 1; }
+done
+
+step "every library: configure and build the consumer with find_package(headeye)"
+build consumer
 
 step "start headeye-server on a free loopback port"
 "$work/prefix/bin/headeye-server" --listen=127.0.0.1:0 --port-file="$work/port" \
@@ -63,4 +129,12 @@ lines=$(wc -l <"$work/out.csv")
 [ "$lines" -eq 122 ] || { echo "consumer_test: expected 122 CSV lines, got $lines"; exit 1; }
 head -1 "$work/out.csv" | grep -q '^index,time_s,head_yaw_deg' ||
   { echo "consumer_test: no CSV header"; exit 1; }
+
+step "the installed Python client, with its installed stubs, against $target"
+/usr/bin/python3 "$work/prefix/share/headeye/python/headeye_client.py" --target "$target" \
+  --angle 55 --display-time 2.0 --fps 60 --mode paper >"$work/python.csv"
+"$work/prefix/bin/headeye" synth --target "$target" \
+  --angle 55 --display-time 2.0 --fps 60 --mode paper >"$work/cli.csv"
+cmp -s "$work/python.csv" "$work/cli.csv" ||
+  { echo "consumer_test: the installed Python client's CSV differs from the CLI's"; exit 1; }
 step "ok"

@@ -5,7 +5,8 @@
 // libraries. It evaluates the paper's case in-process (headeye::model),
 // streams the same clip from the server at TARGET (headeye::client) and
 // checks every frame is bit-identical, asks the server for the plan through
-// the raw headeye.v1 stub (headeye::proto), draws the curves to an SVG in
+// the raw headeye.v1 stub (headeye::proto), loads the paper's model file
+// back into tables (headeye::model_file), draws the curves to an SVG in
 // memory (headeye::plot) and writes the remote clip as CSV on stdout
 // (headeye::export). Exit 0 only if all of it worked.
 
@@ -22,6 +23,7 @@
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/plot/plot.h"
+#include "headeye/proto/model_file.h"
 #include "headeye/v1/headeye.grpc.pb.h"
 
 namespace {
@@ -85,6 +87,12 @@ int main(int argc, char** argv) {
   grpc::Status status = stub->Plan(&context, wire_request, &wire_plan);
   if (!status.ok()) return Fail("Plan: " + status.error_message());
   if (wire_plan.frame_count() != plan->frame_count) return Fail("Plan N");
+
+  // The model file library, by its installed header path.
+  absl::StatusOr<headeye::ModelTables> tables =
+      headeye::ModelTablesFromFile(headeye::PaperModelFile());
+  if (!tables.ok()) return Fail(tables.status().ToString());
+  if (headeye::Sha256Hex("").size() != 64) return Fail("SHA-256");
 
   headeye::plot::PlotCurves curves{*plan, frames};
   std::ostringstream svg;
