@@ -2,9 +2,10 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// An independent headeye.v1 client in Node.js: streams one clip from a
-// headeye-server and prints it as CSV (or prints the plan as JSON). The same
-// flags and the same CSV as examples/python/headeye_client.py, with numbers
+// An independent headeye.v1 client in Node.js: streams one clip (a single
+// shift, or a gaze script with --script) from a headeye-server and prints it
+// as CSV (or prints the plan as JSON). The same flags and the same CSV as
+// examples/python/headeye_client.py, with numbers
 // written exactly as the headeye CLI writes them (shortest round trip,
 // shortest.mjs), so its output reads back to the doubles the server sent.
 //
@@ -17,14 +18,22 @@
 //         --mode paper
 //
 // Flags: --target HOST:PORT (default 127.0.0.1:50051), --angle DEG,
-// --display-time S, --fps HZ (the three required), --mode gaze_locked|paper|
-// unspecified (default gaze_locked), --start-frame N (default 0), --deadline
-// S (default 30), --plan (print the plan instead of frames), --proto-dir DIR
+// --display-time S, --fps HZ (the three required without --script), --mode
+// gaze_locked|paper|natural|unspecified (default gaze_locked), --script
+// FILE.json (stream this headeye.v1.GazeScript, proto3 JSON, with
+// SynthesizeScript instead of one shift), --model NAME (a model the server
+// serves; for a script it replaces the script's own), --start-frame N
+// (default 0; for a script it replaces the script's startFrame), --deadline
+// S (default 30), --plan (print the plan instead of frames), --tls-ca FILE
+// (PEM CA bundle: call the server over TLS), --tls-cert FILE and --tls-key
+// FILE (a client certificate for mutual TLS, with --tls-ca), --proto-dir DIR
 // (the directory holding headeye/v1/headeye.proto; default
 // $HEADEYE_PROTO_DIR, else this checkout's proto/).
 //
 // Output: a header, then one line per frame,
 // index,time_s,head_yaw_deg,eye_yaw_deg,gaze_yaw_deg,eye_phase,head_phase
+// and for a script also
+// head_pitch_deg,eye_pitch_deg,gaze_pitch_deg,eyelid_closure,target_index
 // With --plan: the GazePlan as JSON with the .proto's field names, enums by
 // name and every field present (a proto3 JSON parser reads it). Errors: one
 // line on stderr, "headeye_client: CODE: message" for the server's, exit
@@ -38,6 +47,7 @@
 // makes one call and does not resume a broken stream (the headeye CLI and
 // the C++ client library do).
 
+import fs from 'node:fs';
 import {createRequire} from 'node:module';
 import path from 'node:path';
 import process from 'node:process';
@@ -48,8 +58,11 @@ import {formatShortest} from './shortest.mjs';
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const HEADER =
     'index,time_s,head_yaw_deg,eye_yaw_deg,gaze_yaw_deg,eye_phase,head_phase';
+const SCRIPT_HEADER = HEADER +
+    ',head_pitch_deg,eye_pitch_deg,gaze_pitch_deg,eyelid_closure,target_index';
 const MODES = {
   gaze_locked: 'SYNTHESIS_MODE_GAZE_LOCKED',
+  natural: 'SYNTHESIS_MODE_NATURAL',
   paper: 'SYNTHESIS_MODE_PAPER',
   unspecified: 'SYNTHESIS_MODE_UNSPECIFIED',
 };
@@ -77,7 +90,7 @@ function parseArgs(argv) {
   const args = {
     target: '127.0.0.1:50051',
     mode: 'gaze_locked',
-    startFrame: 0,
+    startFrame: undefined,
     deadline: 30,
     plan: false,
     protoDir: process.env.HEADEYE_PROTO_DIR || path.join(HERE, '../../proto'),
@@ -147,9 +160,34 @@ function parseArgs(argv) {
       case '--proto-dir':
         args.protoDir = next();
         break;
+      case '--script':
+        args.script = next();
+        break;
+      case '--model':
+        args.model = next();
+        break;
+      case '--tls-ca':
+        args.tlsCa = next();
+        break;
+      case '--tls-cert':
+        args.tlsCert = next();
+        break;
+      case '--tls-key':
+        args.tlsKey = next();
+        break;
       default:
         throw new UsageError(`unknown argument '${argv[i]}'`);
     }
+  }
+  if ((args.tlsCert === undefined) !== (args.tlsKey === undefined)) {
+    throw new UsageError('--tls-cert and --tls-key go together');
+  }
+  if (args.tlsCert !== undefined && args.tlsCa === undefined) {
+    throw new UsageError('--tls-cert: needs --tls-ca (mutual TLS is TLS)');
+  }
+  if (args.script !== undefined) {
+    if (args.plan) throw new UsageError('--plan: not with --script');
+    return args;
   }
   for (const [flag, what] of Object.entries(required)) {
     const key = {
@@ -193,7 +231,133 @@ function loadService(grpc, protoLoader, protoDir) {
     defaults: true,
     oneofs: true,
   });
-  return grpc.loadPackageDefinition(definition).headeye.v1.HeadEyeService;
+  return {
+    definition,
+    Service: grpc.loadPackageDefinition(definition).headeye.v1.HeadEyeService,
+  };
+}
+
+// lowerCamelCase of a .proto field name, proto3 JSON's name for it.
+function jsonName(name) {
+  return name.replace(/_([a-z0-9])/g, (_, c) => c.toUpperCase());
+}
+
+// The proto3 JSON `value` of message type `typeName` as the object
+// grpc-js serializes (the .proto's field names, enums by name, 64-bit
+// integers as strings), checked against the loaded .proto: an unknown
+// field, or a value of the wrong kind, is a UsageError naming its path.
+function fromProto3Json(definition, typeName, value, where) {
+  if (value === null || typeof value !== 'object' || Array.isArray(value)) {
+    throw new UsageError(`${where || 'the script'}: must be a JSON object`);
+  }
+  const type = definition[`headeye.v1.${typeName}`].type;
+  const out = {};
+  for (const [key, item] of Object.entries(value)) {
+    const field =
+        type.field.find((f) => f.name === key || jsonName(f.name) === key);
+    const path = where ? `${where}.${key}` : key;
+    if (!field) throw new UsageError(`${path}: no such field in ${typeName}`);
+    const one = (v, p) => fieldValue(definition, field, v, p);
+    if (field.label === 'LABEL_REPEATED') {
+      if (!Array.isArray(item)) throw new UsageError(`${path}: must be a list`);
+      out[field.name] = item.map((v, i) => one(v, `${path}[${i}]`));
+    } else {
+      out[field.name] = one(item, path);
+    }
+  }
+  return out;
+}
+
+function fieldValue(definition, field, value, path) {
+  const bad = (what) => new UsageError(`${path}: must be ${what}`);
+  switch (field.type) {
+    case 'TYPE_MESSAGE':
+      return fromProto3Json(definition, field.typeName, value, path);
+    case 'TYPE_ENUM': {
+      const values = definition[`headeye.v1.${field.typeName}`].type.value;
+      const known = values.find((v) => v.name === value || v.number === value);
+      if (!known) throw bad(`one of ${values.map((v) => v.name).join(', ')}`);
+      return known.name;
+    }
+    case 'TYPE_DOUBLE':
+    case 'TYPE_FLOAT':
+      if (typeof value === 'number') return value;
+      if (value === 'NaN') return NaN;
+      if (value === 'Infinity') return Infinity;
+      if (value === '-Infinity') return -Infinity;
+      if (typeof value === 'string' && value.trim() !== '' &&
+          !Number.isNaN(Number(value))) {
+        return Number(value);
+      }
+      throw bad('a number');
+    case 'TYPE_UINT64':
+    case 'TYPE_INT64':
+      if ((typeof value === 'string' && /^-?\d+$/.test(value)) ||
+          Number.isInteger(value)) {
+        return String(value);
+      }
+      throw bad('a whole number (a string for 64 bits)');
+    case 'TYPE_UINT32':
+    case 'TYPE_INT32':
+      if (Number.isInteger(value)) return value;
+      if (typeof value === 'string' && /^-?\d+$/.test(value)) {
+        return Number(value);
+      }
+      throw bad('a whole number');
+    case 'TYPE_BOOL':
+      if (typeof value !== 'boolean') throw bad('true or false');
+      return value;
+    case 'TYPE_STRING':
+      if (typeof value !== 'string') throw bad('a string');
+      return value;
+    default:
+      throw bad(`a ${field.type}, which this client does not read`);
+  }
+}
+
+// The GazeScript in proto3 JSON at `file`, as a request object.
+function readScript(definition, file) {
+  let text;
+  try {
+    text = fs.readFileSync(file, 'utf8');
+  } catch (error) {
+    throw new UsageError(`--script: ${error.message}`);
+  }
+  let json;
+  try {
+    json = JSON.parse(text);
+  } catch (error) {
+    throw new UsageError(`--script: ${file}: not JSON: ${error.message}`);
+  }
+  try {
+    return fromProto3Json(definition, 'GazeScript', json, '');
+  } catch (error) {
+    if (error instanceof UsageError) {
+      throw new UsageError(`--script: ${file}: ${error.message}`);
+    }
+    throw error;
+  }
+}
+
+// Plaintext, or TLS with the PEM files of --tls-ca (and --tls-cert and
+// --tls-key for mutual TLS).
+function channelCredentials(grpc, args) {
+  if (args.tlsCa === undefined) return grpc.credentials.createInsecure();
+  // grpc-js passes the target's host to TLS as the server name even when it
+  // is an IP address (127.0.0.1), which Node answers with a deprecation
+  // warning on stderr; the certificate is still checked against the IP.
+  process.noDeprecation = true;
+  const read = (flag, file) => {
+    try {
+      return fs.readFileSync(file);
+    } catch (error) {
+      throw new UsageError(`${flag}: ${error.message}`);
+    }
+  };
+  return grpc.credentials.createSsl(
+      read('--tls-ca', args.tlsCa),
+      args.tlsKey === undefined ? null : read('--tls-key', args.tlsKey),
+      args.tlsCert === undefined ? null : read('--tls-cert', args.tlsCert));
 }
 
 function frameRow(frame) {
@@ -206,6 +370,17 @@ function frameRow(frame) {
     // EYE_PHASE_SACCADE -> SACCADE, as the headeye CLI prints phases.
     frame.eye_phase.replace(/^EYE_PHASE_/, ''),
     frame.head_phase.replace(/^HEAD_PHASE_/, ''),
+  ].join(',');
+}
+
+function scriptFrameRow(frame) {
+  return [
+    frameRow(frame),
+    formatShortest(frame.head_pitch_deg),
+    formatShortest(frame.eye_pitch_deg),
+    formatShortest(frame.gaze_pitch_deg),
+    formatShortest(frame.eyelid_closure),
+    String(frame.target_index),
   ].join(',');
 }
 
@@ -228,23 +403,38 @@ function main() {
     fail(error.message, EXIT_USAGE);
     return;
   }
-  let grpc, Service;
+  let grpc, Service, definition;
   try {
     const loaded = loadGrpc();
     grpc = loaded.grpc;
-    Service = loadService(grpc, loaded.protoLoader, args.protoDir);
+    ({Service, definition} =
+         loadService(grpc, loaded.protoLoader, args.protoDir));
   } catch (error) {
     fail(error.message, EXIT_FAILURE);
     return;
   }
-  const client = new Service(args.target, grpc.credentials.createInsecure());
-  const request = {
-    angle_deg: args.angle,
-    display_time_s: args.displayTime,
-    fps: args.fps,
-    mode: MODES[args.mode],
-    start_frame: args.startFrame,
-  };
+  let request, credentials;
+  try {
+    credentials = channelCredentials(grpc, args);
+    if (args.script !== undefined) {
+      request = readScript(definition, args.script);
+      if (args.startFrame !== undefined) request.start_frame = args.startFrame;
+    } else {
+      request = {
+        angle_deg: args.angle,
+        display_time_s: args.displayTime,
+        fps: args.fps,
+        mode: MODES[args.mode],
+        start_frame: args.startFrame || 0,
+      };
+    }
+  } catch (error) {
+    if (!(error instanceof UsageError)) throw error;
+    fail(error.message, EXIT_USAGE);
+    return;
+  }
+  if (args.model !== undefined) request.model = args.model;
+  const client = new Service(args.target, credentials);
   const deadline = Date.now() + args.deadline * 1000;
   client.waitForReady(deadline, (error) => {
     if (error) {
@@ -279,7 +469,9 @@ function callServer(grpc, client, args, request, deadline) {
     return;
   }
 
-  const call = client.Synthesize(request, metadata, options);
+  const script = args.script !== undefined;
+  const call = script ? client.SynthesizeScript(request, metadata, options) :
+                        client.Synthesize(request, metadata, options);
   // Lines are handed to stdout in blocks; when the pipe is full the stream
   // is paused (HTTP/2 flow control then slows the server) until it drains.
   let pending = '';
@@ -304,14 +496,19 @@ function callServer(grpc, client, args, request, deadline) {
     if (error.code !== 'EPIPE') fail(error.message, EXIT_FAILURE);
     process.exitCode = EXIT_FAILURE;
   });
-  call.on('data', (frame) => {
+  // A shift streams HeadEyeFrames, a script FrameChunks of them.
+  call.on('data', (message) => {
     if (!headerWritten) {
       // With the first frame, so a call rejected up front prints nothing
       // but its error.
-      pending += HEADER + '\n';
+      pending += (script ? SCRIPT_HEADER : HEADER) + '\n';
       headerWritten = true;
     }
-    pending += frameRow(frame) + '\n';
+    if (script) {
+      for (const frame of message.frames) pending += scriptFrameRow(frame) + '\n';
+    } else {
+      pending += frameRow(message) + '\n';
+    }
     if (pending.length >= 1 << 16) flush();
   });
   call.on('error', (error) => {

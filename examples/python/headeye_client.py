@@ -29,6 +29,11 @@ call then runs with wait_for_ready=True and what is left of the deadline.
 (It makes one call and does not resume a broken stream: the headeye CLI and
 the C++ client library do.)
 
+--model NAME asks for a model the server serves (ListModels; for a script it
+replaces the script's own). --tls-ca FILE calls the server over TLS, trusting
+that PEM CA bundle; --tls-cert FILE and --tls-key FILE add a client
+certificate for a server that requires one (mutual TLS).
+
 With --script FILE.json the client streams a gaze script instead
 (SynthesizeScript): FILE.json is a headeye.v1.GazeScript in proto3 JSON
 (read with google.protobuf.json_format, e.g. {"targets": [{"onsetS": 0.2,
@@ -94,6 +99,7 @@ def format_shortest(value):
 
 MODES = {
     "gaze_locked": headeye_pb2.SYNTHESIS_MODE_GAZE_LOCKED,
+    "natural": headeye_pb2.SYNTHESIS_MODE_NATURAL,
     "paper": headeye_pb2.SYNTHESIS_MODE_PAPER,
     "unspecified": headeye_pb2.SYNTHESIS_MODE_UNSPECIFIED,
 }
@@ -166,7 +172,23 @@ def parse_args(argv):
                         "for a connection and the call together")
     parser.add_argument("--plan", action="store_true",
                         help="print the plan (text format) instead of frames")
+    parser.add_argument("--model", default=None,
+                        help="a model the server serves, by name; \"\" or "
+                        "unset: the built-in paper tables (for a script: "
+                        "the script's own)")
+    parser.add_argument("--tls-ca", metavar="FILE",
+                        help="PEM CA bundle that signed the server's "
+                        "certificate: call the server over TLS")
+    parser.add_argument("--tls-cert", metavar="FILE",
+                        help="PEM client certificate (mutual TLS), with "
+                        "--tls-key and --tls-ca")
+    parser.add_argument("--tls-key", metavar="FILE",
+                        help="PEM private key of --tls-cert")
     args = parser.parse_args(argv)
+    if (args.tls_cert is None) != (args.tls_key is None):
+        parser.error("--tls-cert and --tls-key go together")
+    if args.tls_cert is not None and args.tls_ca is None:
+        parser.error("--tls-cert: needs --tls-ca (mutual TLS is TLS)")
     if args.script is None:
         missing = [flag for flag, value in (("--angle", args.angle),
                                             ("--display-time",
@@ -177,6 +199,27 @@ def parse_args(argv):
             parser.error("the following arguments are required: " +
                          ", ".join(missing))
     return args
+
+
+def open_channel(args):
+    """A plaintext channel, or a TLS one from the --tls-* PEM files;
+    ValueError naming the flag if a file cannot be read."""
+    if args.tls_ca is None:
+        return grpc.insecure_channel(args.target)
+
+    def read(flag, path):
+        if path is None:
+            return None
+        try:
+            with open(path, "rb") as f:
+                return f.read()
+        except OSError as error:
+            raise ValueError("%s: %s" % (flag, error)) from error
+    credentials = grpc.ssl_channel_credentials(
+        root_certificates=read("--tls-ca", args.tls_ca),
+        private_key=read("--tls-key", args.tls_key),
+        certificate_chain=read("--tls-cert", args.tls_cert))
+    return grpc.secure_channel(args.target, credentials)
 
 
 class NotConnected(Exception):
@@ -225,7 +268,14 @@ def main(argv=None):
             angle_deg=args.angle, display_time_s=args.display_time,
             fps=args.fps, mode=MODES[args.mode],
             start_frame=args.start_frame or 0)
-    with grpc.insecure_channel(args.target) as channel:
+    if args.model is not None:
+        (script if script is not None else request).model = args.model
+    try:
+        channel = open_channel(args)
+    except ValueError as error:
+        print("headeye_client: %s" % error, file=sys.stderr)
+        return 2
+    with channel:
         stub = headeye_pb2_grpc.HeadEyeServiceStub(channel)
         try:
             left = wait_for_server(channel, args.target, args.deadline)

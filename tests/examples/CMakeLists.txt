@@ -1,6 +1,7 @@
 # The examples, tested: the Python client (Debian's python3-grpcio, stubs
 # generated at build time) and the Node.js client (@grpc/grpc-js from
-# tools/node_modules) against the real headeye-server, frame for frame; the
+# tools/node_modules) against the real headeye-server, frame for frame, and
+# with the CLI over one matrix of cases (client_matrix.json); the
 # reference plan evaluator (examples/engine) against the model library over
 # a sweep, through the proto3 JSON an engine receives.
 find_package(nlohmann_json REQUIRED)
@@ -28,3 +29,15 @@ headeye_test(node_client_test LABEL examples SOURCES node_client_test.cc
           "HEADEYE_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/tools/node_modules\""
           "HEADEYE_SHORTEST_MODULE=\"${PROJECT_SOURCE_DIR}/examples/node/shortest.mjs\""
           "HEADEYE_SHORTEST_HARNESS=\"${CMAKE_CURRENT_SOURCE_DIR}/js/print_shortest.mjs\"")
+
+# One matrix of cases (client_matrix.json) for the CLI, the Python client and
+# the Node.js client alike, their CSV outputs compared to each other.
+headeye_test(client_matrix_test LABEL examples SOURCES client_matrix_test.cc
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 600
+  DEFINES "HEADEYE_CLIENT_MATRIX=\"${CMAKE_CURRENT_SOURCE_DIR}/client_matrix.json\""
+          "HEADEYE_PYTHON_CLIENT=\"${PROJECT_SOURCE_DIR}/examples/python/headeye_client.py\""
+          "HEADEYE_PYTHON_STUBS=\"${HEADEYE_PYTHON_STUB_DIR}\""
+          "HEADEYE_NODE_PATH=\"${HEADEYE_NODE_EXECUTABLE}\""
+          "HEADEYE_NODE_CLIENT=\"${PROJECT_SOURCE_DIR}/examples/node/headeye_client.mjs\""
+          "HEADEYE_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/tools/node_modules\"")
+add_dependencies(client_matrix_test headeye_python_stubs)

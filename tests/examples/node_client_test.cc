@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -32,6 +33,7 @@
 #include "headeye/model/plan.h"
 #include "nlohmann/json.hpp"
 #include "tests/server/server_test_util.h"
+#include "tests/support/temp_dir.h"
 
 namespace headeye::testing {
 namespace {
@@ -102,6 +104,7 @@ class NodeClientTest : public SharedServerTest {
   }
 
   std::string node_;
+  TempDir dir_;
 };
 
 struct StreamCase {
@@ -290,7 +293,32 @@ TEST_F(NodeClientTest, RejectsBadArgumentsWithExitStatusTwo) {
       {"--target", target, "--angle", "10", "--display-time", "2", "--fps",
        "60", "--frobnicate"},
       {"--target", target, "--angle"},
+      // TLS: a certificate without its key, a client certificate without
+      // a CA, a CA file that cannot be read.
+      {"--target", target, "--angle", "10", "--display-time", "2", "--fps",
+       "60", "--tls-ca", "/dev/null", "--tls-cert", "/dev/null"},
+      {"--target", target, "--angle", "10", "--display-time", "2", "--fps",
+       "60", "--tls-cert", "/dev/null", "--tls-key", "/dev/null"},
+      {"--target", target, "--angle", "10", "--display-time", "2", "--fps",
+       "60", "--tls-ca", "/nonexistent/ca.pem"},
+      // Scripts: a missing file, not JSON, an unknown field, a wrong type,
+      // an unknown enum name, and --plan with a script.
+      {"--target", target, "--script", "/nonexistent/script.json"},
+      {"--target", target, "--script", dir_.File("not_json.json")},
+      {"--target", target, "--script", dir_.File("unknown_field.json")},
+      {"--target", target, "--script", dir_.File("wrong_type.json")},
+      {"--target", target, "--script", dir_.File("unknown_mode.json")},
+      {"--target", target, "--script", dir_.File("good.json"), "--plan"},
   };
+  std::ofstream(dir_.File("not_json.json")) << "{targets: [";
+  std::ofstream(dir_.File("unknown_field.json"))
+      << R"({"targets": [{"onsetS": 0, "yawDeg": 10, "rollDeg": 3}]})";
+  std::ofstream(dir_.File("wrong_type.json"))
+      << R"({"targets": [{"onsetS": 0, "yawDeg": "left"}], "fps": 60})";
+  std::ofstream(dir_.File("unknown_mode.json"))
+      << R"({"targets": [{"yawDeg": 10}], "fps": 60, "mode": "LOOSE"})";
+  std::ofstream(dir_.File("good.json"))
+      << R"({"targets": [{"yawDeg": 10}], "fps": 60})";
   for (const std::vector<std::string>& args : cases) {
     const SubprocessResult r = RunClient(args);
     EXPECT_EQ(r.exit_code, 2)

@@ -196,6 +196,26 @@ TEST(PythonClientTest, StreamsAScriptFromJson) {
   EXPECT_THAT(unreadable.stderr_text, StartsWith("headeye_client: --script: "));
 }
 
+// TLS flags that cannot make a channel: exit 2 with one line naming the
+// flag, before any connection is tried.
+TEST(PythonClientTest, RejectsBadTlsFlagsWithExitStatusTwo) {
+  const std::vector<std::string> request = {
+      "--target",       "127.0.0.1:1", "--angle", "10",
+      "--display-time", "1",           "--fps",   "30"};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--tls-ca", "/dev/null", "--tls-cert", "/dev/null"}, "--tls-key"},
+      {{"--tls-cert", "/dev/null", "--tls-key", "/dev/null"}, "--tls-ca"},
+      {{"--tls-ca", "/nonexistent/ca.pem"}, "--tls-ca"}};
+  for (const auto& [flags, named] : cases) {
+    std::vector<std::string> args = request;
+    args.insert(args.end(), flags.begin(), flags.end());
+    const SubprocessResult result = RunPythonClient(args);
+    EXPECT_EQ(result.exit_code, 2) << result.Describe();
+    EXPECT_THAT(result.stderr_text, HasSubstr(named)) << result.Describe();
+    EXPECT_EQ(result.stdout_text, "");
+  }
+}
+
 // A server that comes up after the client started is waited for, within
 // --deadline; one that never comes is one UNAVAILABLE line at the deadline.
 TEST(PythonClientTest, WaitsForTheServerWithinTheDeadline) {
