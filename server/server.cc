@@ -149,7 +149,7 @@ std::string DescribeModel(const ModelTables& tables) {
       FormatShortest(tables.rows.back().display_time_s), "] s, durations at ",
       FormatShortest(tables.table_fps), " fps, oculomotor range ",
       FormatShortest(tables.oculomotor_range_deg),
-      " deg; modes GAZE_LOCKED (default) and PAPER");
+      " deg; modes GAZE_LOCKED (default), PAPER and NATURAL");
 }
 
 absl::StatusOr<std::unique_ptr<HeadEyeServer>> HeadEyeServer::Start(
