@@ -108,19 +108,29 @@ class ClientMatrixTest : public ::testing::Test {
     std::ifstream in(HEADEYE_CLIENT_MATRIX);
     matrix_ = json::parse(in, nullptr, /*allow_exceptions=*/false);
     ASSERT_FALSE(matrix_.is_discarded()) << HEADEYE_CLIENT_MATRIX;
-    ASSERT_TRUE(certificates_.ok());
+  }
+
+  // The three servers every case may need: plaintext, TLS and mutual TLS,
+  // each serving the built-in model and "narrow".
+  void StartServers() {
+    certificates_ = std::make_unique<TestCertificates>();
+    ASSERT_TRUE(certificates_->ok());
     const std::string model = dir_.File("narrow.json");
     ASSERT_TRUE(WriteNarrowModel(model));
     const std::vector<std::string> serve = {"--model=narrow=" + model,
                                             "--log-level=warn"};
     std::vector<std::string> tls = serve;
-    tls.insert(tls.end(), {"--tls-cert=" + certificates_.Path("server.pem"),
-                           "--tls-key=" + certificates_.Path("server.key")});
+    tls.insert(tls.end(), {"--tls-cert=" + Cert("server.pem"),
+                           "--tls-key=" + Cert("server.key")});
     std::vector<std::string> mutual = tls;
-    mutual.push_back("--tls-client-ca=" + certificates_.Path("ca.pem"));
+    mutual.push_back("--tls-client-ca=" + Cert("ca.pem"));
     ASSERT_TRUE(servers_["plaintext"].Start(serve));
     ASSERT_TRUE(servers_["server"].Start(tls));
     ASSERT_TRUE(servers_["mutual"].Start(mutual));
+  }
+
+  std::string Cert(const std::string& name) const {
+    return certificates_->Path(name);
   }
 
   // The flags every client takes alike for `c`: target, TLS, model, start.
@@ -128,12 +138,11 @@ class ClientMatrixTest : public ::testing::Test {
     const std::string tls = c.value("tls", "plaintext");
     std::vector<std::string> flags = {"--target", servers_.at(tls).target()};
     if (tls != "plaintext") {
-      flags.insert(flags.end(), {"--tls-ca", certificates_.Path("ca.pem")});
+      flags.insert(flags.end(), {"--tls-ca", Cert("ca.pem")});
     }
     if (tls == "mutual") {
-      flags.insert(flags.end(),
-                   {"--tls-cert", certificates_.Path("client.pem"), "--tls-key",
-                    certificates_.Path("client.key")});
+      flags.insert(flags.end(), {"--tls-cert", Cert("client.pem"), "--tls-key",
+                                 Cert("client.key")});
     }
     if (with_model && c.contains("model")) {
       flags.insert(flags.end(), {"--model", c["model"].get<std::string>()});
@@ -198,7 +207,7 @@ class ClientMatrixTest : public ::testing::Test {
 
   json matrix_;
   TempDir dir_;
-  TestCertificates certificates_;
+  std::unique_ptr<TestCertificates> certificates_;
   std::map<std::string, ServerProcess> servers_;
 };
 
@@ -233,6 +242,7 @@ TEST_F(ClientMatrixTest, EveryCaseIsWellFormed) {
 }
 
 TEST_F(ClientMatrixTest, TheThreeClientsAgreeOnEveryCase) {
+  ASSERT_NO_FATAL_FAILURE(StartServers());
   for (const json& c : matrix_["cases"]) {
     const std::string name = c.value("name", "?");
     SCOPED_TRACE(name);
