@@ -6,9 +6,11 @@ and prints it as CSV (or prints the plan).
 
 Uses Debian's python3-grpcio and python3-protobuf (run it with
 /usr/bin/python3) and stubs generated from proto/headeye/v1/headeye.proto by
-protoc and grpc_python_plugin: either by the CMake build (into
-BUILD/proto/python; point HEADEYE_PYTHON_STUBS there) or by
-generate_stubs.sh (into this directory). Stubs are never committed.
+protoc and grpc_python_plugin: by the CMake build (into BUILD/proto/python;
+point HEADEYE_PYTHON_STUBS there), by the installed package (beside this
+file, PREFIX/share/headeye/python, where it looks without
+HEADEYE_PYTHON_STUBS) or by generate_stubs.sh [OUT_DIR] (into this
+directory by default). Stubs are never committed.
 
     HEADEYE_PYTHON_STUBS=build/proto/python /usr/bin/python3 \
         examples/python/headeye_client.py --target 127.0.0.1:50051 \
