@@ -10,7 +10,10 @@
 #                                 a Clip in-process;
 #   CONSUMERS_DIR/consumer        every library; it runs against a
 #                                 headeye-server on a free loopback port;
-# and checks that an unknown component fails find_package, naming it. Exits
+# and checks that an unknown component fails find_package, naming it, that
+# the installed plan evaluator compiles on its own, that generate_stubs.sh
+# run from the prefix makes the installed Python stubs, and that the
+# installed Python client's CSV equals the installed CLI's. Exits
 # non-zero, saying which step failed, if any step does. SANITIZE is the
 # build's HEADEYE_SANITIZE ('' for none): libraries built with a sanitizer
 # need its runtime in whatever links them, so the consumer is built with
