@@ -13,13 +13,13 @@
 
 #include "absl/base/optimization.h"
 
-#define HEADEYE_CHECK(condition)                                        \
-  do {                                                                  \
-    if (ABSL_PREDICT_FALSE(!(condition))) {                             \
+#define HEADEYE_CHECK(condition)                                       \
+  do {                                                                 \
+    if (ABSL_PREDICT_FALSE(!(condition))) {                            \
       std::fprintf(stderr, "%s:%d: headeye precondition failed: %s\n", \
-                   __FILE__, __LINE__, #condition);                     \
-      std::abort();                                                     \
-    }                                                                   \
+                   __FILE__, __LINE__, #condition);                    \
+      std::abort();                                                    \
+    }                                                                  \
   } while (false)
 
 #endif  // HEADEYE_MODEL_INTERNAL_CHECK_H_
