@@ -15,6 +15,7 @@
 #include "headeye/model/frame.h"
 #include "headeye/model/numbers.h"
 #include "headeye/model/plan.h"
+#include "model/internal/parameters.h"
 
 namespace headeye::calibration {
 namespace {

@@ -12,6 +12,8 @@ set(headeye_install_targets headeye_model headeye_proto
   headeye_model_file headeye_model_file_proto)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/model/include/headeye
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/model/include/headeye/model/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/headeye/model)
 install(FILES ${PROJECT_BINARY_DIR}/proto/gen/headeye/v1/headeye.pb.h
               ${PROJECT_BINARY_DIR}/proto/gen/headeye/v1/headeye.grpc.pb.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/headeye/v1)

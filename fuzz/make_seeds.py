@@ -178,7 +178,7 @@ def script_seeds():
                          40.0 * math.sin(angle)), mode=1))
     s("start_eye_outside_ellipse", script(one, start=(0, 0, 40.0, 30.0)))
     s("start_eye_nan", script(one, start=(0, 0, math.nan, 0)))
-    # fps and end_time_s, with the frame cap N <= 3,600,000.
+    # fps and end_time_s, with the frame cap N <= 3,600,001.
     for name, value in (("1000", 1000.0), ("29_97", 29.97), ("tiny", 1e-3),
                         ("subnormal", 5e-324), ("zero", 0.0),
                         ("over_1000", next_up(1000.0)), ("nan", math.nan),

@@ -20,18 +20,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/frame.h"
-#include "headeye/model/pitch.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
+#include "model/internal/pitch.h"
+#include "tests/support/same_bits.h"
 
 namespace headeye::fuzz {
 
@@ -60,22 +61,8 @@ inline void Check(bool condition) {
   if (!condition) __builtin_trap();
 }
 
-inline bool SameBits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
-inline bool SameFrame(const Frame& a, const Frame& b) {
-  return a.index == b.index && SameBits(a.time_s, b.time_s) &&
-         SameBits(a.head_yaw_deg, b.head_yaw_deg) &&
-         SameBits(a.eye_yaw_deg, b.eye_yaw_deg) &&
-         SameBits(a.gaze_yaw_deg, b.gaze_yaw_deg) &&
-         SameBits(a.head_pitch_deg, b.head_pitch_deg) &&
-         SameBits(a.eye_pitch_deg, b.eye_pitch_deg) &&
-         SameBits(a.gaze_pitch_deg, b.gaze_pitch_deg) &&
-         SameBits(a.eyelid_closure, b.eyelid_closure) &&
-         a.eye_phase == b.eye_phase && a.head_phase == b.head_phase &&
-         a.target_index == b.target_index;
-}
+using ::headeye::testing::SameBits;
+using ::headeye::testing::SameFrame;
 
 inline bool Plausible(double v) { return std::fabs(v) <= kPlausible; }
 
@@ -185,7 +172,7 @@ inline void CheckRequest(const ModelTables& tables, const GazeRequest& request,
 // target, no field); frames of a plan are checked at its ends and onsets.
 inline void CheckScript(const ModelTables& tables, const GazeScript& script,
                         bool plausible) {
-  const absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(script, tables);
+  const absl::StatusOr<Clip> plan = Clip::Make(script, tables);
   if (!plan.ok()) {
     Check(plan.status().code() == absl::StatusCode::kInvalidArgument);
     const std::string field = InvalidField(plan.status());
@@ -197,7 +184,7 @@ inline void CheckScript(const ModelTables& tables, const GazeScript& script,
            (!plausible || TooLongForTables(plan.status()))));
     return;
   }
-  const uint32_t count = plan->frame_count;
+  const uint32_t count = plan->frame_count();
   Check(count >= 1 && count <= kMaxScriptFrames);
   uint32_t samples[2 + 2 * 8] = {0, count - 1};
   size_t n = 2;
@@ -210,11 +197,11 @@ inline void CheckScript(const ModelTables& tables, const GazeScript& script,
   }
   for (size_t s = 0; s < n; ++s) {
     const uint32_t i = samples[s];
-    const Frame f = EvaluateScriptFrame(*plan, i);
+    const Frame f = plan->EvaluateFrame(i);
     Check(f.index == i);
     Check(f.eyelid_closure >= 0.0 && f.eyelid_closure <= 1.0);
     Frame run[1];
-    EvaluateScriptFrames(*plan, i, absl::MakeSpan(run));
+    plan->Evaluate(i, absl::MakeSpan(run));
     Check(SameFrame(run[0], f));
     if (!plausible) continue;
     for (double v : {f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg,
@@ -224,7 +211,7 @@ inline void CheckScript(const ModelTables& tables, const GazeScript& script,
     Check(f.gaze_yaw_deg == f.head_yaw_deg + f.eye_yaw_deg);
     Check(f.gaze_pitch_deg == f.head_pitch_deg + f.eye_pitch_deg);
     if (script.mode != SynthesisMode::kPaper) {
-      Check(OculomotorRadius(plan->oculomotor_range, f.eye_yaw_deg,
+      Check(OculomotorRadius(OculomotorRangeOf(tables), f.eye_yaw_deg,
                              f.eye_pitch_deg) <= 1.0 + kEllipseSlack);
     }
   }

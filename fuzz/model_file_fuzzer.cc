@@ -24,10 +24,10 @@
 #include "absl/status/statusor.h"
 #include "fuzz/model_checks.h"
 #include "google/protobuf/stubs/logging.h"
-#include "headeye/model/pitch.h"
 #include "headeye/model/request.h"
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
+#include "model/internal/pitch.h"
 #include "proto/model_file.h"
 
 namespace {

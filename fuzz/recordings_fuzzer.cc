@@ -28,6 +28,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "headeye/calibration/recordings.h"
+#include "tests/support/same_bits.h"
 
 namespace {
 
@@ -40,7 +41,7 @@ void Check(bool condition) {
   if (!condition) __builtin_trap();
 }
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using headeye::testing::SameBits;
 
 bool SameRecordings(const Recordings& a, const Recordings& b) {
   if (a.trials.size() != b.trials.size()) return false;

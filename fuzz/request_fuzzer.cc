@@ -24,6 +24,7 @@
 #include "headeye/model/request.h"
 #include "headeye/v1/headeye.pb.h"
 #include "proto/wire.h"
+#include "tests/support/same_bits.h"
 
 namespace {
 
@@ -31,15 +32,8 @@ namespace {
 // is capped so that the fuzzer explores inputs, not long clips.
 constexpr uint32_t kMaxFrames = 2048;
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-bool SameFrame(const headeye::Frame& a, const headeye::Frame& b) {
-  return a.index == b.index && SameBits(a.time_s, b.time_s) &&
-         SameBits(a.head_yaw_deg, b.head_yaw_deg) &&
-         SameBits(a.eye_yaw_deg, b.eye_yaw_deg) &&
-         SameBits(a.gaze_yaw_deg, b.gaze_yaw_deg) &&
-         a.eye_phase == b.eye_phase && a.head_phase == b.head_phase;
-}
+using headeye::testing::SameBits;
+using headeye::testing::SameFrame;
 
 void Check(bool condition) {
   if (!condition) __builtin_trap();

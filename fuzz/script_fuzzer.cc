@@ -11,7 +11,7 @@
 //    own (docs/model.md, "Validation"): a script it accepts has a field out
 //    of range, or a refusal is not INVALID_ARGUMENT, or names a path (in its
 //    payload and its message) other than the first offence in the
-//    contract's order (the frame cap N <= 3,600,000 and frames_per_chunk
+//    contract's order (the frame cap N <= 3,600,001 and frames_per_chunk
 //    included);
 //  - a valid script does not plan, or CheckScriptStartFrame disagrees with
 //    start_frame < N (OUT_OF_RANGE otherwise);
@@ -42,18 +42,19 @@
 #include "absl/types/span.h"
 #include "fuzz/model_checks.h"
 #include "google/protobuf/stubs/logging.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/frame.h"
-#include "headeye/model/pitch.h"
 #include "headeye/model/request.h"
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.pb.h"
+#include "model/internal/pitch.h"
 #include "proto/wire.h"
 
 namespace {
 
+using headeye::Clip;
 using headeye::Frame;
-using headeye::ScriptPlan;
 using headeye::fuzz::Check;
 using headeye::fuzz::kEllipseSlack;
 using headeye::fuzz::SameBits;
@@ -155,15 +156,16 @@ uint32_t TargetAt(const headeye::GazeScript& script, double t) {
 }
 
 struct Expect {
-  const ScriptPlan* plan;
+  const Clip* clip;
+  const headeye::GazeScript* script;
+  headeye::OculomotorRange range;
   bool yaw_only;     // Every target and start pitch is 0.
   bool eye_bounded;  // GAZE_LOCKED or NATURAL: the eye inside the ellipse.
 };
 
 // One frame against everything the model promises about it.
 void CheckFrame(const Expect& e, const Frame& f, uint32_t index) {
-  const ScriptPlan& plan = *e.plan;
-  const headeye::GazeScript& script = plan.script;
+  const headeye::GazeScript& script = *e.script;
   Check(f.index == index);
   Check(SameBits(f.time_s, static_cast<double>(index) / script.fps));
   for (double v : {f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg,
@@ -179,7 +181,7 @@ void CheckFrame(const Expect& e, const Frame& f, uint32_t index) {
   Check(f.head_phase >= headeye::HeadPhase::kLatency &&
         f.head_phase <= headeye::HeadPhase::kHold);
   if (e.eye_bounded) {
-    const headeye::OculomotorRange& range = plan.oculomotor_range;
+    const headeye::OculomotorRange& range = e.range;
     if (f.eye_pitch_deg == 0) {
       Check(std::fabs(f.eye_yaw_deg) <= range.yaw_deg);
     } else {
@@ -204,9 +206,9 @@ void CheckFrame(const Expect& e, const Frame& f, uint32_t index) {
 
 // Frame `index` on its own, checked, and the same by EvaluateScriptAt.
 Frame Single(const Expect& e, uint32_t index) {
-  const Frame f = headeye::EvaluateScriptFrame(*e.plan, index);
+  const Frame f = e.clip->EvaluateFrame(index);
   CheckFrame(e, f, index);
-  Frame at = headeye::EvaluateScriptAt(*e.plan, f.time_s);
+  Frame at = e.clip->EvaluateAt(f.time_s);
   Check(at.index == 0);
   at.index = index;
   Check(SameFrame(at, f));
@@ -218,7 +220,7 @@ Frame Single(const Expect& e, uint32_t index) {
 void Run(const Expect& e, uint32_t first, uint32_t count,
          std::vector<Frame>* frames) {
   frames->assign(count, Frame());
-  headeye::EvaluateScriptFrames(*e.plan, first, absl::MakeSpan(*frames));
+  e.clip->Evaluate(first, absl::MakeSpan(*frames));
   for (uint32_t i = 0; i < count; ++i) {
     Check(SameFrame((*frames)[i], Single(e, first + i)));
   }
@@ -271,18 +273,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Check(expected.empty() &&
         proto.frames_per_chunk() <= headeye::wire::kMaxFramesPerChunk);
 
-  const absl::StatusOr<ScriptPlan> plan =
-      headeye::MakeScriptPlan(*script, tables);
+  const absl::StatusOr<Clip> plan = Clip::Make(*script, tables);
   Check(plan.ok());
-  const uint32_t count = plan->frame_count;
+  const uint32_t count = plan->frame_count();
   Check(count >= 1 && count <= headeye::kMaxScriptFrames);
-  Check(plan->shifts.size() == script->targets.size());
-  if (script->end_time_s > 0) Check(plan->end_time_s == script->end_time_s);
+  Check(plan->mode() == script->mode && plan->fps() == script->fps);
+  if (script->end_time_s > 0) Check(plan->end_time_s() == script->end_time_s);
   Check(static_cast<double>(count) ==
-        std::ceil(plan->end_time_s * script->fps - 1e-9) + 1);
+        std::ceil(plan->end_time_s() * script->fps - 1e-9) + 1);
 
   const uint32_t start = proto.start_frame();
-  const absl::Status start_ok = headeye::CheckScriptStartFrame(*plan, start);
+  const absl::Status start_ok = plan->CheckStartFrame(start);
   Check(start_ok.ok() == (start < count));
   if (!start_ok.ok()) {
     Check(start_ok.code() == absl::StatusCode::kOutOfRange &&
@@ -291,7 +292,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
 
   Expect e;
-  e.plan = &*plan;
+  e.clip = &*plan;
+  e.script = &*script;
+  e.range = headeye::OculomotorRangeOf(tables);
   e.yaw_only =
       script->start.head_pitch_deg == 0 && script->start.eye_pitch_deg == 0 &&
       std::all_of(

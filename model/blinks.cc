@@ -3,14 +3,14 @@
 //
 // Blink planning and the lids' closure over time.
 
-#include "headeye/model/blinks.h"
+#include "model/internal/blinks.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-#include "model/sorted_lookup.h"
+#include "model/internal/sorted_lookup.h"
 
 namespace headeye {
 namespace {

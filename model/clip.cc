@@ -3,13 +3,16 @@
 
 #include "headeye/model/clip.h"
 
+#include <memory>
 #include <optional>
 #include <utility>
 
 #include "headeye/model/frame.h"
+#include "headeye/model/limits.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/script.h"
 #include "model/internal/check.h"
+#include "model/internal/script_plan.h"
 
 namespace headeye {
 namespace internal {
@@ -20,7 +23,7 @@ namespace internal {
 // the bit and the single shift's evaluation is the cheaper.
 struct ClipImpl {
   std::optional<GazePlan> shift;
-  std::optional<ScriptPlan> script;
+  std::optional<ScriptPlanData> script;
   ChannelSet channels;
   uint32_t frame_count = 0;
   double end_time_s = 0.0;
@@ -70,23 +73,27 @@ absl::StatusOr<Clip> Clip::Make(const GazeScript& script,
   impl->channels = {.pitch = true, .eyelid = true, .target = true};
   impl->fps = script.fps;
   impl->mode = script.mode;
-  if (const absl::Status valid = ValidateGazeScript(script, tables);
-      !valid.ok()) {
-    return valid;
-  }
   if (const std::optional<GazeRequest> shift = AsSingleShift(script)) {
+    if (absl::Status valid = internal::ValidateScriptFields(script, tables);
+        !valid.ok()) {
+      return valid;
+    }
+    // Tables that cannot plan the shift, or make it longer than a script
+    // may be, fail in PlanScript below with the script's own message.
     absl::StatusOr<GazePlan> plan = MakeGazePlan(*shift, tables);
-    if (!plan.ok()) return plan.status();
-    impl->frame_count = plan->frame_count;
-    impl->end_time_s = plan->end_time_s;
-    impl->shift = *std::move(plan);
-  } else {
-    absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(script, tables);
-    if (!plan.ok()) return plan.status();
-    impl->frame_count = plan->frame_count;
-    impl->end_time_s = plan->end_time_s;
-    impl->script = *std::move(plan);
+    if (plan.ok() && plan->frame_count <= kMaxScriptFrames) {
+      impl->frame_count = plan->frame_count;
+      impl->end_time_s = plan->end_time_s;
+      impl->shift = *std::move(plan);
+      return Clip(std::move(impl));
+    }
   }
+  absl::StatusOr<internal::ScriptPlanData> plan =
+      internal::PlanScript(script, tables);
+  if (!plan.ok()) return plan.status();
+  impl->frame_count = plan->frame_count;
+  impl->end_time_s = plan->end_time_s;
+  impl->script = *std::move(plan);
   return Clip(std::move(impl));
 }
 
@@ -111,8 +118,11 @@ SynthesisMode Clip::mode() const { return impl_->mode; }
 ChannelSet Clip::channels() const { return impl_->channels; }
 
 absl::Status Clip::CheckStartFrame(uint32_t start_frame) const {
-  if (impl_->shift) return headeye::CheckStartFrame(*impl_->shift, start_frame);
-  return CheckScriptStartFrame(*impl_->script, start_frame);
+  // A script's message names the script's N whichever path serves it.
+  if (impl_->shift_is_public) {
+    return headeye::CheckStartFrame(*impl_->shift, start_frame);
+  }
+  return internal::CheckScriptStartFrame(impl_->frame_count, start_frame);
 }
 
 void Clip::Evaluate(uint32_t first, absl::Span<Frame> out) const {
@@ -121,23 +131,70 @@ void Clip::Evaluate(uint32_t first, absl::Span<Frame> out) const {
   if (impl_->shift) {
     EvaluateFrames(*impl_->shift, first, out);
   } else {
-    EvaluateScriptFrames(*impl_->script, first, out);
+    internal::EvaluateScriptFrames(*impl_->script, first, out);
   }
 }
 
 Frame Clip::EvaluateFrame(uint32_t index) const {
   HEADEYE_CHECK(index < impl_->frame_count);
   if (impl_->shift) return headeye::EvaluateFrame(*impl_->shift, index);
-  return EvaluateScriptFrame(*impl_->script, index);
+  return internal::EvaluateScriptFrame(*impl_->script, index);
 }
 
 Frame Clip::EvaluateAt(double time_s) const {
-  if (impl_->shift) return headeye::EvaluateAt(*impl_->shift, time_s);
-  return EvaluateScriptAt(*impl_->script, time_s);
+  if (impl_->shift) {
+    // Before a script's first onset the start pose (here straight ahead)
+    // is held in FIXATION/HOLD; a single shift's curves say LATENCY there.
+    if (!impl_->shift_is_public && time_s < 0.0) {
+      Frame f;
+      f.time_s = time_s;
+      f.eye_phase = EyePhase::kFixation;
+      f.head_phase = HeadPhase::kHold;
+      return f;
+    }
+    return headeye::EvaluateAt(*impl_->shift, time_s);
+  }
+  return internal::EvaluateScriptAt(*impl_->script, time_s);
 }
 
 const GazePlan* Clip::plan() const {
   return impl_->shift_is_public ? &*impl_->shift : nullptr;
+}
+
+// --- The deprecated ScriptPlan functions (script.h) ----------------------
+
+absl::StatusOr<ScriptPlan> MakeScriptPlan(const GazeScript& script,
+                                          const ModelTables& tables) {
+  absl::StatusOr<Clip> clip = Clip::Make(script, tables);
+  if (!clip.ok()) return clip.status();
+  ScriptPlan plan;
+  plan.script = script;
+  plan.end_time_s = clip->end_time_s();
+  plan.frame_count = clip->frame_count();
+  plan.clip = std::make_shared<const Clip>(*std::move(clip));
+  return plan;
+}
+
+absl::Status CheckScriptStartFrame(const ScriptPlan& plan,
+                                   uint32_t start_frame) {
+  HEADEYE_CHECK(plan.clip != nullptr);
+  return plan.clip->CheckStartFrame(start_frame);
+}
+
+Frame EvaluateScriptAt(const ScriptPlan& plan, double time_s) {
+  HEADEYE_CHECK(plan.clip != nullptr);
+  return plan.clip->EvaluateAt(time_s);
+}
+
+Frame EvaluateScriptFrame(const ScriptPlan& plan, uint32_t index) {
+  HEADEYE_CHECK(plan.clip != nullptr);
+  return plan.clip->EvaluateFrame(index);
+}
+
+void EvaluateScriptFrames(const ScriptPlan& plan, uint32_t first,
+                          absl::Span<Frame> out) {
+  HEADEYE_CHECK(plan.clip != nullptr);
+  plan.clip->Evaluate(first, out);
 }
 
 }  // namespace headeye

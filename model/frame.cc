@@ -6,7 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/natural.h"
+#include "model/internal/check.h"
+#include "model/internal/natural.h"
 
 namespace headeye {
 namespace {
@@ -191,6 +192,7 @@ Frame EvaluateAt(const GazePlan& plan, double t) {
 }
 
 Frame EvaluateFrame(const GazePlan& plan, uint32_t index) {
+  HEADEYE_CHECK(index < plan.frame_count);
   Frame f;
   f.index = index;
   // i / fps rather than i * (1 / fps): the spec's t_i, to the last bit.
@@ -200,6 +202,14 @@ Frame EvaluateFrame(const GazePlan& plan, uint32_t index) {
 
 void EvaluateFrames(const GazePlan& plan, uint32_t first,
                     absl::Span<Frame> out) {
+  HEADEYE_CHECK(first <= plan.frame_count &&
+                out.size() <= plan.frame_count - first);
+  // The loops read the plan through a pointer declared not to alias `out`.
+  HEADEYE_CHECK(out.empty() ||
+                reinterpret_cast<const char*>(out.data() + out.size()) <=
+                    reinterpret_cast<const char*>(&plan) ||
+                reinterpret_cast<const char*>(out.data()) >=
+                    reinterpret_cast<const char*>(&plan + 1));
   switch (plan.request.mode) {
     case SynthesisMode::kNatural:
       return EvaluateRange<SynthesisMode::kNatural>(plan, first, out.size(),

@@ -3,12 +3,12 @@
 //
 // The oculomotor range in (yaw, pitch) and its projection.
 
-#include "headeye/model/pitch.h"
+#include "model/internal/pitch.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "headeye/model/profiles.h"
+#include "model/internal/profiles.h"
 
 namespace headeye {
 

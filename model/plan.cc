@@ -11,8 +11,9 @@
 #include "absl/strings/str_cat.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/numbers.h"
-#include "headeye/model/profiles.h"
-#include "model/natural.h"
+#include "model/internal/natural.h"
+#include "model/internal/parameters.h"
+#include "model/internal/profiles.h"
 
 namespace headeye {
 namespace {

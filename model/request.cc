@@ -3,24 +3,42 @@
 
 #include "headeye/model/request.h"
 
-#include <cmath>
+#include <string_view>
+#include <utility>
 
 #include "absl/strings/cord.h"
-#include "absl/strings/str_cat.h"
-#include "headeye/model/numbers.h"
+#include "headeye/model/limits.h"
 
 namespace headeye {
 namespace {
 
-absl::Status FieldError(const char* field, const char* range, double got) {
-  absl::Status status = absl::InvalidArgumentError(
-      absl::StrCat(field, " must be a finite number in ", range, "; got ",
-                   FormatShortest(got)));
-  status.SetPayload(kFieldPayloadUrl, absl::Cord(field));
-  return status;
+// The rows ValidateGazeRequest checks; a missing name does not compile.
+constexpr const FieldLimit& RequestLimit(std::string_view name) {
+  return *FindLimit(kGazeRequestLimits, name);
+}
+constexpr const FieldLimit& kAngleLimit = RequestLimit(kAngleField);
+constexpr const FieldLimit& kDisplayTimeLimit = RequestLimit(kDisplayTimeField);
+constexpr const FieldLimit& kFpsLimit = RequestLimit(kFpsField);
+constexpr const FieldLimit& kModeLimit = RequestLimit(kModeField);
+
+bool IsKnownMode(SynthesisMode mode) {
+  // Deliberately without a default: a new mode fails to compile here until
+  // validation says what it does.
+  switch (mode) {
+    case SynthesisMode::kGazeLocked:
+    case SynthesisMode::kPaper:
+    case SynthesisMode::kNatural:
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
+
+absl::Status ValidateSynthesisMode(SynthesisMode mode) {
+  if (IsKnownMode(mode)) return absl::OkStatus();
+  return EnumFieldError(kModeLimit, kModeField, static_cast<int>(mode));
+}
 
 std::string_view SynthesisModeName(SynthesisMode mode) {
   switch (mode) {
@@ -35,30 +53,15 @@ std::string_view SynthesisModeName(SynthesisMode mode) {
 }
 
 absl::Status ValidateGazeRequest(const GazeRequest& request) {
-  // Written as !(inside) so that NaN, which fails every comparison, is out.
-  if (!(std::isfinite(request.angle_deg) &&
-        request.angle_deg >= -kMaxAbsAngleDeg &&
-        request.angle_deg <= kMaxAbsAngleDeg)) {
-    return FieldError(kAngleField, "[-90, 90] degrees", request.angle_deg);
+  for (const auto& [limit, value] :
+       {std::pair{&kAngleLimit, request.angle_deg},
+        std::pair{&kDisplayTimeLimit, request.display_time_s},
+        std::pair{&kFpsLimit, request.fps}}) {
+    if (absl::Status s = CheckField(*limit, limit->wire_name, value); !s.ok()) {
+      return s;
+    }
   }
-  if (!(std::isfinite(request.display_time_s) && request.display_time_s > 0 &&
-        request.display_time_s <= kMaxDisplayTimeS)) {
-    return FieldError(kDisplayTimeField, "(0, 60] seconds",
-                      request.display_time_s);
-  }
-  if (!(std::isfinite(request.fps) && request.fps > 0 &&
-        request.fps <= kMaxFps)) {
-    return FieldError(kFpsField, "(0, 1000] Hz", request.fps);
-  }
-  if (request.mode != SynthesisMode::kGazeLocked &&
-      request.mode != SynthesisMode::kPaper &&
-      request.mode != SynthesisMode::kNatural) {
-    absl::Status status = absl::InvalidArgumentError(
-        "mode must be GAZE_LOCKED, PAPER or NATURAL");
-    status.SetPayload(kFieldPayloadUrl, absl::Cord(kModeField));
-    return status;
-  }
-  return absl::OkStatus();
+  return ValidateSynthesisMode(request.mode);
 }
 
 std::string InvalidField(const absl::Status& status) {

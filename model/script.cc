@@ -14,8 +14,13 @@
 
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
+#include "headeye/model/limits.h"
 #include "headeye/model/numbers.h"
-#include "model/sorted_lookup.h"
+#include "model/internal/blinks.h"
+#include "model/internal/pitch.h"
+#include "model/internal/profiles.h"
+#include "model/internal/script_plan.h"
+#include "model/internal/sorted_lookup.h"
 
 namespace headeye {
 namespace {
@@ -27,45 +32,43 @@ absl::Status FieldStatus(absl::Status status, const std::string& path) {
   return status;
 }
 
-absl::Status RangeError(const std::string& path, const std::string& range,
-                        double got) {
-  return FieldStatus(absl::InvalidArgumentError(
-                         absl::StrCat(path, " must be a finite number in ",
-                                      range, "; got ", FormatShortest(got))),
-                     path);
+// The rows ValidateFields checks; a missing name does not compile.
+constexpr const FieldLimit& ScriptLimit(std::string_view name) {
+  return *FindLimit(kGazeScriptLimits, name);
 }
-
-// Written as !(inside) so that NaN, which fails every comparison, is out.
-bool InClosed(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
-
-bool IsKnownMode(SynthesisMode mode) {
-  // Deliberately without a default: a new mode fails to compile here until
-  // scripts say what it does.
-  switch (mode) {
-    case SynthesisMode::kGazeLocked:
-    case SynthesisMode::kPaper:
-    case SynthesisMode::kNatural:
-      return true;
-  }
-  return false;
-}
+constexpr const FieldLimit& kTargetsLimit = ScriptLimit(kTargetsField);
+constexpr const FieldLimit& kOnsetLimit = ScriptLimit("targets[k].onset_s");
+constexpr const FieldLimit& kYawLimit = ScriptLimit("targets[k].yaw_deg");
+constexpr const FieldLimit& kPitchLimit = ScriptLimit("targets[k].pitch_deg");
+constexpr const FieldLimit& kTargetDisplayTimeLimit =
+    ScriptLimit("targets[k].display_time_s");
+constexpr const FieldLimit& kStartHeadYawLimit =
+    ScriptLimit(kStartHeadYawField);
+constexpr const FieldLimit& kStartHeadPitchLimit =
+    ScriptLimit(kStartHeadPitchField);
+constexpr const FieldLimit& kStartEyeYawLimit = ScriptLimit(kStartEyeYawField);
+constexpr const FieldLimit& kStartEyePitchLimit =
+    ScriptLimit(kStartEyePitchField);
+constexpr const FieldLimit& kScriptFpsLimit = ScriptLimit(kFpsField);
+constexpr const FieldLimit& kEndTimeLimit = ScriptLimit(kEndTimeField);
+constexpr const FieldLimit& kFramesPerChunkLimit =
+    ScriptLimit(kFramesPerChunkField);
 
 absl::Status ValidateFields(const GazeScript& script,
-                            const OculomotorRange& range) {
+                            const OculomotorRange& range,
+                            double oculomotor_range_deg) {
   const size_t k_count = script.targets.size();
-  if (k_count < 1 || k_count > kMaxScriptTargets) {
-    return FieldStatus(absl::InvalidArgumentError(absl::StrCat(
-                           "targets must hold 1 to ", kMaxScriptTargets,
-                           " targets; got ", k_count)),
-                       kTargetsField);
+  if (absl::Status s = CheckField(kTargetsLimit, kTargetsField,
+                                  static_cast<double>(k_count));
+      !s.ok()) {
+    return s;
   }
   for (size_t k = 0; k < k_count; ++k) {
     const GazeTarget& t = script.targets[k];
-    if (!(std::isfinite(t.onset_s) && t.onset_s >= 0)) {
-      return RangeError(TargetFieldPath(k, kOnsetField), ">= 0 seconds",
-                        t.onset_s);
+    if (absl::Status s =
+            CheckField(kOnsetLimit, TargetFieldPath(k, kOnsetField), t.onset_s);
+        !s.ok()) {
+      return s;
     }
     if (k > 0 && !(t.onset_s > script.targets[k - 1].onset_s)) {
       const std::string path = TargetFieldPath(k, kOnsetField);
@@ -77,40 +80,29 @@ absl::Status ValidateFields(const GazeScript& script,
               " after ", FormatShortest(script.targets[k - 1].onset_s))),
           path);
     }
-    if (!InClosed(t.yaw_deg, -kMaxAbsAngleDeg, kMaxAbsAngleDeg)) {
-      return RangeError(TargetFieldPath(k, kYawField), "[-90, 90] degrees",
-                        t.yaw_deg);
-    }
-    if (!InClosed(t.pitch_deg, -kMaxAbsPitchDeg, kMaxAbsPitchDeg)) {
-      return RangeError(TargetFieldPath(k, kPitchField), "[-60, 60] degrees",
-                        t.pitch_deg);
-    }
-    if (!InClosed(t.display_time_s, 0.0, kMaxDisplayTimeS)) {
-      return RangeError(TargetFieldPath(k, kDisplayTimeField),
-                        "[0, 60] seconds (0 = until the next onset)",
-                        t.display_time_s);
+    for (const auto& [limit, field, value] :
+         {std::tuple{&kYawLimit, kYawField, t.yaw_deg},
+          std::tuple{&kPitchLimit, kPitchField, t.pitch_deg},
+          std::tuple{&kTargetDisplayTimeLimit, kDisplayTimeField,
+                     t.display_time_s}}) {
+      if (absl::Status s = CheckField(*limit, TargetFieldPath(k, field), value);
+          !s.ok()) {
+        return s;
+      }
     }
   }
 
   const GazePose& p = script.start;
-  if (!InClosed(p.head_yaw_deg, -kMaxAbsAngleDeg, kMaxAbsAngleDeg)) {
-    return RangeError(kStartHeadYawField, "[-90, 90] degrees", p.head_yaw_deg);
-  }
-  if (!InClosed(p.head_pitch_deg, -kMaxAbsPitchDeg, kMaxAbsPitchDeg)) {
-    return RangeError(kStartHeadPitchField, "[-60, 60] degrees",
-                      p.head_pitch_deg);
-  }
-  const std::string yaw_range = absl::StrCat(
-      "[-", FormatShortest(range.yaw_deg), ", ", FormatShortest(range.yaw_deg),
-      "] degrees (the oculomotor range)");
-  if (!InClosed(p.eye_yaw_deg, -range.yaw_deg, range.yaw_deg)) {
-    return RangeError(kStartEyeYawField, yaw_range, p.eye_yaw_deg);
-  }
-  const std::string pitch_range = absl::StrCat(
-      "[-", FormatShortest(range.pitch_deg), ", ",
-      FormatShortest(range.pitch_deg), "] degrees (the oculomotor range)");
-  if (!InClosed(p.eye_pitch_deg, -range.pitch_deg, range.pitch_deg)) {
-    return RangeError(kStartEyePitchField, pitch_range, p.eye_pitch_deg);
+  for (const auto& [limit, value] :
+       {std::pair{&kStartHeadYawLimit, p.head_yaw_deg},
+        std::pair{&kStartHeadPitchLimit, p.head_pitch_deg},
+        std::pair{&kStartEyeYawLimit, p.eye_yaw_deg},
+        std::pair{&kStartEyePitchLimit, p.eye_pitch_deg}}) {
+    if (absl::Status s =
+            CheckField(*limit, limit->wire_name, value, oculomotor_range_deg);
+        !s.ok()) {
+      return s;
+    }
   }
   if (OculomotorRadius(range, p.eye_yaw_deg, p.eye_pitch_deg) > 1.0) {
     return FieldStatus(absl::InvalidArgumentError(absl::StrCat(
@@ -123,24 +115,12 @@ absl::Status ValidateFields(const GazeScript& script,
                        kStartEyeYawField);
   }
 
-  if (!(std::isfinite(script.fps) && script.fps > 0 && script.fps <= kMaxFps)) {
-    return RangeError(kFpsField, "(0, 1000] Hz", script.fps);
+  if (absl::Status s = CheckField(kScriptFpsLimit, kFpsField, script.fps);
+      !s.ok()) {
+    return s;
   }
-  if (!IsKnownMode(script.mode)) {
-    return FieldStatus(absl::InvalidArgumentError(
-                           "mode must be GAZE_LOCKED, PAPER or NATURAL"),
-                       kModeField);
-  }
-  if (!InClosed(script.end_time_s, 0.0, kMaxScriptEndTimeS)) {
-    return FieldStatus(
-        absl::InvalidArgumentError(absl::StrCat(
-            kEndTimeField,
-            " must be 0 (the end the targets imply) or a finite number in "
-            "(0, 3600] seconds; got ",
-            FormatShortest(script.end_time_s))),
-        kEndTimeField);
-  }
-  return absl::OkStatus();
+  if (absl::Status s = ValidateSynthesisMode(script.mode); !s.ok()) return s;
+  return CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
 }
 
 // Where a part is at local time t and P(t) there (model-spec sections 4 and
@@ -701,8 +681,8 @@ struct ScriptCursor {
 
 // The frame at clip time t, index left for the caller; the eyelid's
 // closure only if `lids` (EvaluateScriptFrames fills it per run).
-inline void EvaluateScript(const ScriptPlan& plan, double t, Frame* f,
-                           ScriptCursor* cursor, bool lids = true) {
+inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
+                           Frame* f, ScriptCursor* cursor, bool lids = true) {
   f->time_s = t;
   const std::ptrdiff_t k = internal::LastAtOrBefore(
       plan.onsets_s, t, cursor->shift, [](double onset) { return onset; });
@@ -736,26 +716,30 @@ std::string TargetFieldPath(size_t k, const char* field) {
 }
 
 absl::Status ValidateFramesPerChunk(uint32_t frames_per_chunk) {
-  if (frames_per_chunk <= kMaxFramesPerChunk) return absl::OkStatus();
-  return FieldStatus(
-      absl::InvalidArgumentError(absl::StrCat(
-          kFramesPerChunkField, " must be 0 (the server's choice) or in 1 .. ",
-          kMaxFramesPerChunk, "; got ", frames_per_chunk)),
-      kFramesPerChunkField);
+  return CheckField(kFramesPerChunkLimit, kFramesPerChunkField,
+                    static_cast<double>(frames_per_chunk));
 }
 
 absl::Status ValidateGazeScript(const GazeScript& script,
                                 const ModelTables& tables) {
-  return MakeScriptPlan(script, tables).status();
+  return internal::PlanScript(script, tables).status();
 }
 
-absl::StatusOr<ScriptPlan> MakeScriptPlan(const GazeScript& script,
-                                          const ModelTables& tables) {
-  if (absl::Status s = ValidateModelTables(tables); !s.ok()) return s;
-  const OculomotorRange range = OculomotorRangeOf(tables);
-  if (absl::Status s = ValidateFields(script, range); !s.ok()) return s;
+namespace internal {
 
-  ScriptPlan plan;
+absl::Status ValidateScriptFields(const GazeScript& script,
+                                  const ModelTables& tables) {
+  if (absl::Status s = ValidateModelTables(tables); !s.ok()) return s;
+  return ValidateFields(script, OculomotorRangeOf(tables),
+                        tables.oculomotor_range_deg);
+}
+
+absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
+                                          const ModelTables& tables) {
+  if (absl::Status s = ValidateScriptFields(script, tables); !s.ok()) return s;
+  const OculomotorRange range = OculomotorRangeOf(tables);
+
+  ScriptPlanData plan;
   plan.script = script;
   plan.oculomotor_range = range;
   const size_t k_count = script.targets.size();
@@ -825,25 +809,24 @@ absl::StatusOr<ScriptPlan> MakeScriptPlan(const GazeScript& script,
   return plan;
 }
 
-absl::Status CheckScriptStartFrame(const ScriptPlan& plan,
-                                   uint32_t start_frame) {
-  if (start_frame < plan.frame_count) return absl::OkStatus();
+absl::Status CheckScriptStartFrame(uint32_t frame_count, uint32_t start_frame) {
+  if (start_frame < frame_count) return absl::OkStatus();
   return FieldStatus(
       absl::OutOfRangeError(absl::StrCat(
           "start_frame must be less than the script's frame count N = ",
-          plan.frame_count, " (frames 0..", plan.frame_count - 1, "); got ",
+          frame_count, " (frames 0..", frame_count - 1, "); got ",
           start_frame)),
       kStartFrameField);
 }
 
-Frame EvaluateScriptAt(const ScriptPlan& plan, double t) {
+Frame EvaluateScriptAt(const ScriptPlanData& plan, double t) {
   Frame f;
   ScriptCursor cursor;
   EvaluateScript(plan, t, &f, &cursor);
   return f;
 }
 
-Frame EvaluateScriptFrame(const ScriptPlan& plan, uint32_t index) {
+Frame EvaluateScriptFrame(const ScriptPlanData& plan, uint32_t index) {
   Frame f;
   f.index = index;
   ScriptCursor cursor;
@@ -853,7 +836,7 @@ Frame EvaluateScriptFrame(const ScriptPlan& plan, uint32_t index) {
   return f;
 }
 
-void EvaluateScriptFrames(const ScriptPlan& plan, uint32_t first,
+void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
                           absl::Span<Frame> out) {
   // One cursor along the run: each frame finds its shift and blink in O(1)
   // from the previous one's, with the same result as a fresh search.
@@ -889,4 +872,5 @@ void EvaluateScriptFrames(const ScriptPlan& plan, uint32_t first,
       });
 }
 
+}  // namespace internal
 }  // namespace headeye

@@ -42,6 +42,7 @@
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.grpc.pb.h"
 #include "proto/wire.h"
+#include "tests/support/same_bits.h"
 
 namespace headeye::bench {
 namespace {
@@ -109,12 +110,7 @@ double SelfCpuSeconds() {
          1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
-bool SameBits(double a, double b) {
-  uint64_t x, y;
-  std::memcpy(&x, &a, sizeof x);
-  std::memcpy(&y, &b, sizeof y);
-  return x == y;
-}
+using ::headeye::testing::SameBits;
 
 // Runs callbacks at their time on one thread of its own.
 class Scheduler {

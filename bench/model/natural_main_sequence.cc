@@ -24,8 +24,8 @@
 
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
-#include "headeye/model/profiles.h"
 #include "headeye/model/request.h"
+#include "model/internal/profiles.h"
 
 namespace headeye {
 namespace {

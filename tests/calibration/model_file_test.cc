@@ -19,6 +19,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "headeye/model/tables.h"
+#include "tests/support/same_bits.h"
 #include "tests/support/temp_dir.h"
 
 namespace headeye {
@@ -26,8 +27,7 @@ namespace {
 
 using ::headeye::testing::ReadFile;
 
-// Bitwise equality, so -0 differs from 0 and every NaN payload counts.
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using ::headeye::testing::SameBits;
 
 ::testing::AssertionResult TablesIdentical(const ModelTables& a,
                                            const ModelTables& b) {

@@ -184,10 +184,10 @@ TEST(NaturalModeTest, NameAndValidation) {
   const absl::StatusOr<GazePlan> plan = MakeGazePlan(r);
   ASSERT_TRUE(plan.ok()) << plan.status();
   EXPECT_EQ(plan->request.mode, SynthesisMode::kNatural);
-  // The enum's existing values keep their order.
-  EXPECT_EQ(static_cast<int>(SynthesisMode::kGazeLocked), 0);
-  EXPECT_EQ(static_cast<int>(SynthesisMode::kPaper), 1);
-  EXPECT_EQ(static_cast<int>(SynthesisMode::kNatural), 2);
+  // The enum's values are the wire's (headeye.v1.SynthesisMode).
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kGazeLocked), 1);
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kPaper), 2);
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kNatural), 3);
 }
 
 // --- Every frame against the independent implementation ---------------------
@@ -615,7 +615,10 @@ TEST(NaturalSweepTest, SamplingAgreesAcrossRates) {
         const GazePlan fast = Natural(x, t, pair[1]);
         SCOPED_TRACE(Describe(slow.request));
         ASSERT_EQ(slow.end_time_s, fast.end_time_s);
-        for (uint32_t i = 0; i < slow.frame_count; ++i) {
+        // Frame 2i of the faster clip is at frame i's time; its last frame
+        // may come before the slower clip's last one's double.
+        for (uint32_t i = 0; i < slow.frame_count && 2 * i < fast.frame_count;
+             ++i) {
           const Frame a = EvaluateFrame(slow, i);
           const Frame b = EvaluateFrame(fast, 2 * i);
           ASSERT_EQ(a.time_s, b.time_s);

@@ -1,12 +1,12 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// The profile functions of headeye/model/profiles.h against values worked
+// The profile functions of model/internal/profiles.h against values worked
 // out by hand and against their own definitions (each derivative against
 // finite differences of its position, each boundary condition at its
 // boundary).
 
-#include "headeye/model/profiles.h"
+#include "model/internal/profiles.h"
 
 #include <cmath>
 

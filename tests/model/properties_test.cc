@@ -17,6 +17,7 @@
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/tables.h"
+#include "model/internal/parameters.h"
 #include "tests/model/model_test_util.h"
 #include "tests/model/reference_model.h"
 #include "tests/support/tolerance.h"

@@ -15,20 +15,18 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "headeye/model/blinks.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/script.h"
+#include "model/internal/blinks.h"
+#include "model/internal/script_plan.h"
+#include "tests/model/script_test_util.h"
 
 namespace headeye {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-ScriptPlan ScriptPlanOf(const GazeScript& script) {
-  absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(script);
-  EXPECT_TRUE(plan.ok()) << plan.status();
-  return plan.ok() ? *std::move(plan) : ScriptPlan{};
-}
+using ::headeye::testing::ScriptDataOf;
 
 // --- The generator -----------------------------------------------------------
 
@@ -129,7 +127,7 @@ GazeScript Alternating(double amplitude, int k_count, double gap_s,
 TEST(BlinksOffTest, ClosureIsZeroInEveryFrame) {
   GazeScript s = Alternating(80.0, 20, 1.0, 7, 1000.0);
   s.blinks = false;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   EXPECT_TRUE(plan.blinks.gaze_evoked.empty());
   for (uint32_t i = 0; i < plan.frame_count; ++i) {
     ASSERT_EQ(EvaluateScriptFrame(plan, i).eyelid_closure, 0.0) << i;
@@ -146,8 +144,8 @@ TEST(GazeEvokedTest, ProbabilityByAmplitudeBand) {
                            Band{19.0, 0.43, 0.54}, Band{4.0, 0.0, 0.0}}) {
     int blinks = 0, shifts = 0;
     for (uint64_t seed = 1; seed <= 41; ++seed) {
-      const ScriptPlan plan =
-          ScriptPlanOf(Alternating(band.amplitude, 50, 3.0, seed, 60.0));
+      const internal::ScriptPlanData plan =
+          ScriptDataOf(Alternating(band.amplitude, 50, 3.0, seed, 60.0));
       for (size_t k = 1; k < plan.shifts.size(); ++k) {
         ASSERT_NEAR(plan.shifts[k].amplitude_deg, band.amplitude, 1e-9);
         ++shifts;
@@ -165,8 +163,8 @@ TEST(GazeEvokedTest, ProbabilityByAmplitudeBand) {
 TEST(GazeEvokedTest, StartsWithin40MsBeforeTheFirstOnset) {
   int checked = 0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    const ScriptPlan plan =
-        ScriptPlanOf(Alternating(50.0, 40, 2.0, seed, 1000.0));
+    const internal::ScriptPlanData plan =
+        ScriptDataOf(Alternating(50.0, 40, 2.0, seed, 1000.0));
     for (const GazeEvokedBlink& g : plan.blinks.gaze_evoked) {
       const ShiftPlan& s = plan.shifts[g.shift_index];
       const double first =
@@ -193,7 +191,7 @@ TEST(SpontaneousTest, RateOverALongFixation) {
     s.end_time_s = 3600.0;
     s.blinks = true;
     s.seed = seed;
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     const std::vector<Blink> blinks =
         SpontaneousBlinksBetween(plan.blinks, 0.0, 3600.0);
     const double fixation_min = FixationTimeAt(plan.blinks, 3600.0) / 60.0;
@@ -252,7 +250,7 @@ TEST(SpontaneousTest, NoBlinkStartsInASaccadeAndNoSpontaneousOneOverlapsOne) {
           SynthesisMode::kNatural}) {
       GazeScript s = Busy(seed);
       s.mode = mode;
-      const ScriptPlan plan = ScriptPlanOf(s);
+      const internal::ScriptPlanData plan = ScriptDataOf(s);
       for (const GazeEvokedBlink& g : plan.blinks.gaze_evoked) {
         ASSERT_NE(EvaluateScriptAt(plan, g.blink.start_s).eye_phase,
                   EyePhase::kSaccade);
@@ -282,7 +280,7 @@ TEST(BlinkFramesTest, ClosingHoldAndReopeningDurations) {
   s.end_time_s = 600.0;
   s.blinks = true;
   s.seed = 2024;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   std::vector<double> closing, hold, opening;
   uint32_t first_open = 0, first_closed = 0, last_closed = 0;
   double previous = 0.0;
@@ -316,7 +314,7 @@ TEST(BlinkFramesTest, ClosingHoldAndReopeningDurations) {
 }
 
 TEST(BlinkFramesTest, ClosureContinuousAndInUnitInterval) {
-  const ScriptPlan plan = ScriptPlanOf(Busy(9));
+  const internal::ScriptPlanData plan = ScriptDataOf(Busy(9));
   // Steepest slope of (1 - cos(pi x)) / 2 is pi / 2 per closing time, at
   // least 60 ms: per 1 ms frame at most pi / 120.
   const double max_step = kPi / 120.0 + 1e-12;
@@ -333,11 +331,11 @@ TEST(BlinkFramesTest, ClosureContinuousAndInUnitInterval) {
 }
 
 TEST(BlinkSeedTest, SameSeedSameFramesOtherSeedOtherBlinks) {
-  const ScriptPlan a = ScriptPlanOf(Busy(5));
-  const ScriptPlan b = ScriptPlanOf(Busy(5));
+  const internal::ScriptPlanData a = ScriptDataOf(Busy(5));
+  const internal::ScriptPlanData b = ScriptDataOf(Busy(5));
   GazeScript other = Busy(5);
   other.seed = 6;  // Same targets, other blinks.
-  const ScriptPlan c = ScriptPlanOf(other);
+  const internal::ScriptPlanData c = ScriptDataOf(other);
   ASSERT_EQ(a.frame_count, c.frame_count);
   int differ = 0;
   for (uint32_t i = 0; i < a.frame_count; ++i) {
@@ -353,7 +351,7 @@ TEST(BlinkSeedTest, SameSeedSameFramesOtherSeedOtherBlinks) {
 
 // A cursor carried between lookups, in any order, changes nothing.
 TEST(BlinkCursorTest, StaleOrFreshCursorSameClosure) {
-  const ScriptPlan plan = ScriptPlanOf(Busy(11));
+  const internal::ScriptPlanData plan = ScriptDataOf(Busy(11));
   BlinkCursor cursor;
   uint64_t x = 3;
   int nonzero = 0;
@@ -372,8 +370,8 @@ TEST(BlinkCursorTest, StaleOrFreshCursorSameClosure) {
 // A cursor that remembers another plan's slots (same times, another seed
 // and other windows) still gives each plan its own closure, alternating.
 TEST(BlinkCursorTest, CursorSharedBetweenPlansSameClosure) {
-  const ScriptPlan a = ScriptPlanOf(Busy(11));
-  const ScriptPlan b = ScriptPlanOf(Busy(12));
+  const internal::ScriptPlanData a = ScriptDataOf(Busy(11));
+  const internal::ScriptPlanData b = ScriptDataOf(Busy(12));
   BlinkCursor cursor;
   int differ = 0;
   for (double t = 0.0; t < std::min(a.end_time_s, b.end_time_s); t += 0.001) {
@@ -401,7 +399,7 @@ std::vector<Blink> BlinksOverlapping(const BlinkPlan& plan, double from_s,
 // overlap it: what EvaluateScriptFrames relies on to skip the others.
 TEST(BlinksOverlappingTest, ClosureIsZeroOutsideTheBlinksOfTheSpan) {
   for (uint64_t seed : {11u, 12u, 13u}) {
-    const ScriptPlan plan = ScriptPlanOf(Busy(seed));
+    const internal::ScriptPlanData plan = ScriptDataOf(Busy(seed));
     const std::vector<Blink> all =
         BlinksOverlapping(plan.blinks, 0.0, plan.end_time_s);
     ASSERT_GT(all.size(), 100u);
@@ -444,15 +442,15 @@ TEST(BlinksOverlappingTest, ClosureIsZeroOutsideTheBlinksOfTheSpan) {
   }
   GazeScript off = Busy(11);
   off.blinks = false;
-  EXPECT_TRUE(BlinksOverlapping(ScriptPlanOf(off).blinks, 0.0, 100.0).empty());
-  const ScriptPlan plan = ScriptPlanOf(Busy(11));
+  EXPECT_TRUE(BlinksOverlapping(ScriptDataOf(off).blinks, 0.0, 100.0).empty());
+  const internal::ScriptPlanData plan = ScriptDataOf(Busy(11));
   EXPECT_TRUE(BlinksOverlapping(plan.blinks, 2.0, 1.0).empty());
 }
 
 // Frames evaluated in runs (which ask for the closure only inside a blink)
 // carry the same closure, to the bit, as the closure asked for each frame.
 TEST(BlinksOverlappingTest, RunsOfFramesHaveEachFramesOwnClosure) {
-  const ScriptPlan plan = ScriptPlanOf(Busy(12));
+  const internal::ScriptPlanData plan = ScriptDataOf(Busy(12));
   const uint32_t n = std::min<uint32_t>(plan.frame_count, 200000);
   int closed = 0;
   for (uint32_t chunk : {1u, 3u, 256u, 4096u}) {

@@ -18,8 +18,8 @@
 
 #include "gtest/gtest.h"
 #include "headeye/model/frame.h"
-#include "headeye/model/pitch.h"
 #include "headeye/model/script.h"
+#include "model/internal/pitch.h"
 #include "tests/model/script_test_util.h"
 #include "tests/support/tolerance.h"
 
@@ -28,7 +28,7 @@ namespace {
 
 using ::headeye::testing::Near;
 using ::headeye::testing::RandomScript;
-using ::headeye::testing::ScriptPlanOf;
+using ::headeye::testing::ScriptDataOf;
 using ::headeye::testing::TestRandom;
 
 constexpr double kMaxAcceleration = 100000.0;  // deg/s^2 (N3).
@@ -67,7 +67,7 @@ TEST(NaturalScriptTest, FirstDerivativeContinuousAtEveryOnset) {
   int in_flight = 0, near_limit = 0;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
     const GazeScript s = Retargeting(seed);
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     for (size_t k = 1; k < plan.shifts.size(); ++k) {
       const double t = plan.shifts[k].onset_s;
       const double h = 1e-6;
@@ -101,7 +101,7 @@ TEST(NaturalScriptTest, FirstDerivativeContinuousAtEveryOnset) {
 TEST(NaturalScriptTest, DenseAccelerationBoundAndRange) {
   for (uint64_t seed = 41; seed <= 52; ++seed) {
     const GazeScript s = Retargeting(seed);
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     const double dt = 1e-5;
     Frame a = EvaluateScriptAt(plan, 0.0), b = EvaluateScriptAt(plan, dt);
     for (double t = 2 * dt; t <= plan.end_time_s; t += dt) {
@@ -130,7 +130,8 @@ TEST(NaturalScriptTest, FrameRatesAgreeAndAccelerationBounded) {
     double peak[2] = {0, 0};
     const double rates[2] = {500.0, 1000.0};
     for (int k = 0; k < 2; ++k) {
-      const ScriptPlan plan = ScriptPlanOf(Retargeting(seed, rates[k]));
+      const internal::ScriptPlanData plan =
+          ScriptDataOf(Retargeting(seed, rates[k]));
       std::vector<Frame> frames(plan.frame_count);
       EvaluateScriptFrames(plan, 0, absl::MakeSpan(frames));
       for (size_t i = 1; i < frames.size(); ++i) {
@@ -162,7 +163,7 @@ TEST(NaturalScriptTest, GazeOnTargetOnceLanded) {
   for (uint64_t seed = 100; seed < 130; ++seed) {
     const GazeScript s =
         RandomScript(seed, 10, 0.2, 3.0, true, SynthesisMode::kNatural, 200.0);
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame f = EvaluateScriptFrame(plan, i);
       const ShiftPlan& sh = plan.shifts[f.target_index];
@@ -200,7 +201,7 @@ TEST(NaturalScriptTest, EndsOnTargetWithTheHeadShare) {
       // settles (3 s).
       onset += k % 2 == 0 ? r.Uniform(0.08, 0.3) : 3.0;
     }
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     for (size_t k = 1; k < s.targets.size(); k += 2) {
       const ShiftPlan& sh = plan.shifts[k];
       braked += sh.natural.head_braking || sh.natural.gaze_braking;
@@ -238,7 +239,7 @@ TEST(NaturalScriptTest, PhasesAtOnsetFollowTheMotionInFlight) {
   // lasting 0.125 s) is in flight at 0.55 s; its head (onset 0.703 s) is
   // not yet moving.
   s.targets = {{0.0, 40.0, 0.0, 2.0}, {0.55, -10.0, 20.0, 0.0}};
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   const Frame before = EvaluateScriptAt(plan, std::nextafter(0.55, 0.0));
   ASSERT_EQ(before.eye_phase, EyePhase::kSaccade);
   ASSERT_EQ(before.head_phase, HeadPhase::kLatency);

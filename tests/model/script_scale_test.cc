@@ -2,8 +2,9 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // Scripts at the contract's limits: 10,000 targets over an hour at 1000 fps
-// (3,600,000 frames) plan quickly, in memory proportional to the targets
-// and not to the frames, and stream every frame without allocating.
+// (3,600,001 frames, the most a script may have) plan quickly, in memory
+// proportional to the targets and not to the frames, and stream every frame
+// without allocating.
 //
 // Memory is measured by counting the bytes operator new hands out while a
 // scope is open; the replacement below is global to this test binary but
@@ -19,8 +20,10 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "headeye/model/pitch.h"
+#include "headeye/model/clip.h"
+#include "headeye/model/limits.h"
 #include "headeye/model/script.h"
+#include "model/internal/pitch.h"
 
 namespace {
 
@@ -67,7 +70,7 @@ class AllocationScope {
 GazeScript Spread(size_t k_count, double span_s, double fps) {
   GazeScript s;
   s.fps = fps;
-  s.end_time_s = 3599.999;  // N = 3,600,000 at 1000 fps.
+  s.end_time_s = 3600.0;  // N = 3,600,001 at 1000 fps: the cap.
   s.blinks = true;
   s.seed = 42;
   for (size_t k = 0; k < k_count; ++k) {
@@ -84,19 +87,18 @@ TEST(ScriptScaleTest,
      TenThousandTargetsOneHourAt1000FpsPlanQuicklyInLinearMemory) {
   const GazeScript script = Spread(10000, 3599.0, 1000.0);
   uint64_t bytes = 0;
-  absl::StatusOr<ScriptPlan> plan;
+  absl::StatusOr<Clip> plan;
   const auto t0 = std::chrono::steady_clock::now();
   {
     AllocationScope scope;
-    plan = MakeScriptPlan(script);
+    plan = Clip::Make(script);
     bytes = scope.bytes();
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
   ASSERT_TRUE(plan.ok()) << plan.status();
-  EXPECT_EQ(plan->frame_count, 3600000u);
-  EXPECT_EQ(plan->shifts.size(), 10000u);
+  EXPECT_EQ(plan->frame_count(), kMaxScriptFrames);
   // Quick: a few milliseconds on this machine; 2 s leaves room for a loaded
   // or sanitized build.
   EXPECT_LT(seconds, 2.0);
@@ -111,20 +113,19 @@ TEST(ScriptScaleTest,
   uint64_t small_bytes = 0;
   {
     AllocationScope scope;
-    absl::StatusOr<ScriptPlan> small =
-        MakeScriptPlan(Spread(100, 3599.0, 1000.0));
+    absl::StatusOr<Clip> small = Clip::Make(Spread(100, 3599.0, 1000.0));
     ASSERT_TRUE(small.ok());
-    EXPECT_EQ(small->frame_count, 3600000u);
+    EXPECT_EQ(small->frame_count(), kMaxScriptFrames);
     small_bytes = scope.bytes();
   }
   EXPECT_LT(small_bytes * 20, bytes) << small_bytes << " vs " << bytes;
 }
 
-// Every one of the 3,600,000 frames streamed in chunks into one buffer:
+// Every one of the 3,600,001 frames streamed in chunks into one buffer:
 // nothing is allocated, whatever the frame.
 TEST(ScriptScaleTest, StreamsTheWholeHourWithoutAllocating) {
-  const absl::StatusOr<ScriptPlan> plan =
-      MakeScriptPlan(Spread(10000, 3599.0, 1000.0));
+  const absl::StatusOr<Clip> plan = Clip::Make(Spread(10000, 3599.0, 1000.0));
+  const OculomotorRange range = OculomotorRangeOf(DefaultModelTables());
   ASSERT_TRUE(plan.ok());
   std::vector<Frame> chunk(4096);
   double checksum = 0.0;
@@ -133,16 +134,15 @@ TEST(ScriptScaleTest, StreamsTheWholeHourWithoutAllocating) {
   uint64_t allocations = 0;
   {
     AllocationScope scope;
-    for (uint32_t first = 0; first < plan->frame_count; first += 4096) {
+    for (uint32_t first = 0; first < plan->frame_count(); first += 4096) {
       const uint32_t count =
-          std::min<uint32_t>(4096, plan->frame_count - first);
-      EvaluateScriptFrames(*plan, first, absl::MakeSpan(chunk.data(), count));
+          std::min<uint32_t>(4096, plan->frame_count() - first);
+      plan->Evaluate(first, absl::MakeSpan(chunk.data(), count));
       for (uint32_t j = 0; j < count; ++j) {
         const Frame& f = chunk[j];
         checksum += f.gaze_yaw_deg + f.gaze_pitch_deg;
-        max_radius = std::max(
-            max_radius, OculomotorRadius(plan->oculomotor_range, f.eye_yaw_deg,
-                                         f.eye_pitch_deg));
+        max_radius = std::max(max_radius, OculomotorRadius(range, f.eye_yaw_deg,
+                                                           f.eye_pitch_deg));
         closed += f.eyelid_closure == 1.0;
       }
     }
@@ -152,8 +152,9 @@ TEST(ScriptScaleTest, StreamsTheWholeHourWithoutAllocating) {
   EXPECT_TRUE(std::isfinite(checksum));
   EXPECT_LE(max_radius, 1.0 + 1e-12);
   EXPECT_GT(closed, 0u);  // Blinks happened along the way.
-  const Frame last = EvaluateScriptFrame(*plan, plan->frame_count - 1);
-  EXPECT_EQ(last.index, 3599999u);
+  const Frame last = plan->EvaluateFrame(plan->frame_count() - 1);
+  EXPECT_EQ(last.index, 3600000u);
+  EXPECT_EQ(last.time_s, 3600.0);
   EXPECT_EQ(last.target_index, 9999u);
 }
 

@@ -1,21 +1,23 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// Helpers shared by the gaze-script suites: planning in one line, bitwise
-// frame comparison and random scripts from a fixed generator.
+// Helpers shared by the gaze-script suites: planning in one line and
+// random scripts from a fixed generator (bitwise comparison is
+// tests/support/same_bits.h).
 
 #ifndef HEADEYE_TESTS_MODEL_SCRIPT_TEST_UTIL_H_
 #define HEADEYE_TESTS_MODEL_SCRIPT_TEST_UTIL_H_
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <utility>
 
 #include "gtest/gtest.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/script.h"
+#include "model/internal/script_plan.h"
+#include "tests/support/same_bits.h"
 
 namespace headeye::testing {
 
@@ -29,33 +31,18 @@ inline ScriptPlan ScriptPlanOf(const GazeScript& script) {
   return plan.ok() ? *std::move(plan) : ScriptPlan{};
 }
 
-// Bitwise equality of two doubles (so +0 and -0 differ, NaN equals itself).
-inline bool SameBits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof(double)) == 0;
-}
-
-// Every field of two frames, doubles to the bit.
-inline ::testing::AssertionResult FramesIdentical(const Frame& a,
-                                                  const Frame& b) {
-  const std::string at = "frame " + std::to_string(b.index);
-  if (a.index != b.index || a.eye_phase != b.eye_phase ||
-      a.head_phase != b.head_phase || a.target_index != b.target_index) {
-    return ::testing::AssertionFailure()
-           << at << ": index/phases/target_index differ";
-  }
-  const double av[] = {a.time_s,         a.head_yaw_deg,   a.eye_yaw_deg,
-                       a.gaze_yaw_deg,   a.head_pitch_deg, a.eye_pitch_deg,
-                       a.gaze_pitch_deg, a.eyelid_closure};
-  const double bv[] = {b.time_s,         b.head_yaw_deg,   b.eye_yaw_deg,
-                       b.gaze_yaw_deg,   b.head_pitch_deg, b.eye_pitch_deg,
-                       b.gaze_pitch_deg, b.eyelid_closure};
-  for (size_t i = 0; i < 8; ++i) {
-    if (!SameBits(av[i], bv[i])) {
-      return ::testing::AssertionFailure()
-             << at << ": field " << i << " " << av[i] << " vs " << bv[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
+// The general script path's plan (model/internal/script_plan.h), never the
+// single-shift fast path a Clip takes for a one-target script, so that the
+// suites compare the script model itself with the single shift. Its
+// EvaluateScriptFrame(s)/At are found by argument-dependent lookup. A
+// failure is reported and an empty plan (N = 0) returned.
+inline internal::ScriptPlanData ScriptDataOf(
+    const GazeScript& script,
+    const ModelTables& tables = DefaultModelTables()) {
+  absl::StatusOr<internal::ScriptPlanData> plan =
+      internal::PlanScript(script, tables);
+  EXPECT_TRUE(plan.ok()) << plan.status();
+  return plan.ok() ? *std::move(plan) : internal::ScriptPlanData{};
 }
 
 // A small deterministic generator for test inputs (SplitMix64 again, its

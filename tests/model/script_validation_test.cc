@@ -223,27 +223,47 @@ TEST(ScriptStartPoseTest, RangeFollowsTheTables) {
 }
 
 TEST(ScriptModeTest, UnknownModeNamed) {
-  GazeScript s = ValidScript();
-  s.mode = static_cast<SynthesisMode>(77);
-  const absl::Status status = ValidateGazeScript(s);
-  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(InvalidField(status), "mode");
+  for (int bad : {0, 4, 77, -1}) {
+    GazeScript s = ValidScript();
+    s.mode = static_cast<SynthesisMode>(bad);
+    const absl::Status status = ValidateGazeScript(s);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_EQ(InvalidField(status), "mode");
+    EXPECT_EQ(std::string(status.message()),
+              "mode must be GAZE_LOCKED, PAPER or NATURAL; got " +
+                  std::to_string(bad));
+  }
 }
 
-TEST(ScriptFrameCapTest, OverTheCapNamesEndTimeWhenSet) {
+// The cap is an hour at the highest rate: frames 0 .. 3,600,000 at 1000 fps,
+// N = kMaxScriptFrames = 3,600,001, accepted; one frame more is not.
+TEST(ScriptFrameCapTest, AnHourAt1000FpsIsTheCap) {
+  EXPECT_EQ(kMaxScriptFrames, 3600001u);
   GazeScript s = ValidScript();
   s.fps = 1000.0;
   s.end_time_s = 3600.0;  // N = 3,600,001.
-  absl::Status status = ValidateGazeScript(s);
-  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(InvalidField(status), "end_time_s") << status;
-  EXPECT_THAT(std::string(status.message()), HasSubstr("3600001"));
-  EXPECT_THAT(std::string(status.message()), HasSubstr("3600000"));
-
-  s.end_time_s = 3599.999;  // N = 3,600,000.
   absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(s);
   ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->frame_count, 3600001u);
+  EXPECT_EQ(EvaluateScriptFrame(*plan, 3600000).time_s, 3600.0);
+
+  s.end_time_s = 3599.999;  // N = 3,600,000.
+  plan = MakeScriptPlan(s);
+  ASSERT_TRUE(plan.ok()) << plan.status();
   EXPECT_EQ(plan->frame_count, 3600000u);
+}
+
+// end_time_s <= 3600 at fps <= 1000 is at most the cap, so an end that is
+// set never exceeds it, at the bound or at any rate below it.
+TEST(ScriptFrameCapTest, AnEndInRangeNeverExceedsTheCap) {
+  GazeScript s = ValidScript();
+  s.end_time_s = kMaxScriptEndTimeS;
+  for (double fps : {1000.0, std::nextafter(1000.0, 0.0), 999.9995, 29.97}) {
+    s.fps = fps;
+    absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(s);
+    ASSERT_TRUE(plan.ok()) << fps << " " << plan.status();
+    EXPECT_LE(plan->frame_count, kMaxScriptFrames) << fps;
+  }
 }
 
 TEST(ScriptFrameCapTest, OverTheCapNamesFpsWhenTheTargetsImplyTheLength) {
@@ -259,6 +279,29 @@ TEST(ScriptFrameCapTest, OverTheCapNamesFpsWhenTheTargetsImplyTheLength) {
   // With end_time_s set, the far target is simply never reached.
   s.end_time_s = 10.0;
   EXPECT_TRUE(ValidateGazeScript(s).ok()) << ValidateGazeScript(s);
+}
+
+// Both edges of the cap with the length the targets imply: the last shift
+// ending at 3600 s exactly (onset 3540, shown 60 s) gives N = 3,600,001;
+// a millisecond later, N = 3,600,002 is refused naming fps.
+TEST(ScriptFrameCapTest, ImpliedLengthAtAndPastTheCap) {
+  GazeScript s = ValidScript();
+  s.fps = 1000.0;
+  s.targets[4].onset_s = 3540.0;
+  s.targets[4].display_time_s = 60.0;
+  absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(s);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->end_time_s, 3600.0);
+  EXPECT_EQ(plan->frame_count, kMaxScriptFrames);
+
+  s.targets[4].onset_s = 3540.001;
+  const absl::Status status = ValidateGazeScript(s);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(InvalidField(status), "fps") << status;
+  EXPECT_EQ(std::string(status.message()),
+            "the script would have N = 3600002 frames (t_end = 3600.001 s, "
+            "implied by the targets, at fps 1000); at most 3600001 are "
+            "allowed: lower fps or set end_time_s");
 }
 
 // The first offence in the documented order is the one reported.

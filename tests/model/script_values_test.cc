@@ -18,9 +18,9 @@
 
 #include "gtest/gtest.h"
 #include "headeye/model/frame.h"
-#include "headeye/model/pitch.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/script.h"
+#include "model/internal/pitch.h"
 #include "tests/model/model_test_util.h"
 #include "tests/model/reference_model.h"
 #include "tests/model/reference_script.h"
@@ -38,7 +38,7 @@ using ::headeye::testing::PlanOf;
 using ::headeye::testing::RandomScript;
 using ::headeye::testing::Request;
 using ::headeye::testing::SameBits;
-using ::headeye::testing::ScriptPlanOf;
+using ::headeye::testing::ScriptDataOf;
 using ::headeye::testing::TestRandom;
 namespace ref = ::headeye::testing::reference;
 
@@ -72,7 +72,8 @@ TEST(ScriptSingleShiftTest, OneTargetIsSynthesizeToTheBit) {
         for (double fps : {24.0, 29.97, 60.0, 1000.0}) {
           if (t == 60.0 && fps == 1000.0) continue;  // 60,001 frames; below.
           const GazePlan single = PlanOf(Request(x, t, fps, mode));
-          const ScriptPlan script = ScriptPlanOf(OneTarget(x, t, fps, mode));
+          const internal::ScriptPlanData script =
+              ScriptDataOf(OneTarget(x, t, fps, mode));
           SCOPED_TRACE(::testing::Message()
                        << SynthesisModeName(mode) << " X=" << x << " T=" << t
                        << " fps=" << fps);
@@ -93,8 +94,8 @@ TEST(ScriptSingleShiftTest, LongClipAndDefaultDisplayTime) {
   for (SynthesisMode mode : kModes) {
     // 60 s at 1000 fps: mostly the hold, every frame still the same.
     const GazePlan single = PlanOf(Request(-42.0, 60.0, 1000.0, mode));
-    const ScriptPlan script =
-        ScriptPlanOf(OneTarget(-42.0, 60.0, 1000.0, mode));
+    const internal::ScriptPlanData script =
+        ScriptDataOf(OneTarget(-42.0, 60.0, 1000.0, mode));
     ASSERT_EQ(script.frame_count, single.frame_count);
     for (uint32_t i = 0; i < single.frame_count; i += 7) {
       ASSERT_TRUE(FramesIdentical(EvaluateScriptFrame(script, i),
@@ -102,7 +103,8 @@ TEST(ScriptSingleShiftTest, LongClipAndDefaultDisplayTime) {
     }
     // display_time_s = 0 on the only (last) target is 2.0 s.
     const GazePlan two = PlanOf(Request(33.0, 2.0, 60.0, mode));
-    const ScriptPlan zero = ScriptPlanOf(OneTarget(33.0, 0.0, 60.0, mode));
+    const internal::ScriptPlanData zero =
+        ScriptDataOf(OneTarget(33.0, 0.0, 60.0, mode));
     ASSERT_EQ(zero.frame_count, two.frame_count);
     for (uint32_t i = 0; i < two.frame_count; ++i) {
       ASSERT_TRUE(
@@ -133,7 +135,7 @@ TEST(ScriptReferenceTest, EveryFrameMatchesTheReference) {
           RandomScript(seed, 8, 0.05, 2.5, seed % 4 != 0, mode, 120.0);
       SCOPED_TRACE(::testing::Message()
                    << SynthesisModeName(mode) << " seed " << seed);
-      const ScriptPlan plan = ScriptPlanOf(s);
+      const internal::ScriptPlanData plan = ScriptDataOf(s);
       const auto targets = RefTargets(s);
       const ref::Pose start = RefStart(s);
       const double end = ref::ImpliedEnd(targets, start, paper);
@@ -180,7 +182,8 @@ GazeScript Oblique(SynthesisMode mode) {
 }
 
 TEST(ScriptObliqueTest, GazeLockedByHand) {
-  const ScriptPlan plan = ScriptPlanOf(Oblique(SynthesisMode::kGazeLocked));
+  const internal::ScriptPlanData plan =
+      ScriptDataOf(Oblique(SynthesisMode::kGazeLocked));
   ASSERT_EQ(plan.shifts.size(), 1u);
   EXPECT_NEAR(plan.shifts[0].amplitude_deg, 50.0, 1e-12);
   EXPECT_NEAR(plan.shifts[0].head_share, kR, 1e-12);
@@ -214,7 +217,8 @@ TEST(ScriptObliqueTest, GazeLockedByHand) {
 }
 
 TEST(ScriptObliqueTest, PaperByHand) {
-  const ScriptPlan plan = ScriptPlanOf(Oblique(SynthesisMode::kPaper));
+  const internal::ScriptPlanData plan =
+      ScriptDataOf(Oblique(SynthesisMode::kPaper));
   // The paper's curves at A = 50 along (0.6, 0.8).
   const Frame f = EvaluateScriptFrame(plan, plan.frame_count - 1);
   EXPECT_NEAR(f.eye_yaw_deg, 0.6 * (39.18 - 20.12), 1e-9);
@@ -234,7 +238,7 @@ TEST(ScriptVerticalRangeTest, EyeStopsAtTheVerticalSemiAxis) {
   s.start.head_pitch_deg = -40.0;
   s.targets = {{0.0, 0.0, 60.0, 2.0}};
   s.fps = 60.0;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   ASSERT_EQ(plan.shifts[0].table_amplitude_deg, 90.0);  // |Delta| = 100.
   const Frame f = EvaluateScriptFrame(plan, plan.frame_count - 1);
   // r at A = 90, T = 2: 53.76 / (48.78 - 16.92 + 53.76).
@@ -252,7 +256,7 @@ TEST(ScriptStartTest, StartPoseHeldBeforeTheFirstOnset) {
   s.start = {10.0, -5.0, 20.0, 8.0};
   s.targets = {{1.0, -20.0, 10.0, 0.0}};
   s.fps = 50.0;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   for (uint32_t i = 0; i < 50; ++i) {
     const Frame f = EvaluateScriptFrame(plan, i);
     ASSERT_EQ(f.head_yaw_deg, 10.0);
@@ -277,7 +281,7 @@ TEST(ScriptContinuityTest, ContinuousAtEveryOnset) {
   for (SynthesisMode mode : kModes) {
     for (uint64_t seed = 100; seed < 140; ++seed) {
       const GazeScript s = RandomScript(seed, 12, 0.02, 1.2, true, mode, 60.0);
-      const ScriptPlan plan = ScriptPlanOf(s);
+      const internal::ScriptPlanData plan = ScriptDataOf(s);
       for (size_t k = 1; k < s.targets.size(); ++k) {
         const double onset = s.targets[k].onset_s;
         const Frame before =
@@ -315,7 +319,7 @@ TEST(ScriptRetargetTest, MidSaccadeRetargetStartsFromTheCurrentPose) {
   // (0.01*40 + 4.48)/30 = 0.163 s; at 0.15 s the saccade is under way.
   s.targets = {{0.0, 40.0, 0.0, 0.0}, {0.15, -20.0, 15.0, 0.0}};
   s.fps = 1000.0;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   const Frame mid = EvaluateScriptAt(plan, std::nextafter(0.15, 0.0));
   ASSERT_EQ(mid.eye_phase, EyePhase::kSaccade);
   ASSERT_GT(mid.gaze_yaw_deg, 5.0);
@@ -343,7 +347,7 @@ TEST(ScriptGazeLockedTest, GazeOnEachTargetOnceLandedWhereRangeAllows) {
   for (uint64_t seed = 200; seed < 240; ++seed) {
     const GazeScript s = RandomScript(seed, 10, 0.2, 3.0, true,
                                       SynthesisMode::kGazeLocked, 100.0);
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     std::vector<bool> target_landed(s.targets.size(), false);
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame f = EvaluateScriptFrame(plan, i);
@@ -383,7 +387,7 @@ TEST(ScriptGazeLockedTest, EveryReachableTargetIsHit) {
       s.targets.push_back(
           {2.5 * k, r.Uniform(-45, 45), r.Uniform(-30, 30), 0.0});
     }
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     for (size_t k = 0; k < s.targets.size(); ++k) {
       // Just before the next onset (or at the end for the last).
       const double t = k + 1 < s.targets.size()
@@ -410,7 +414,7 @@ TEST(ScriptGazeLockedTest, EyeInsideTheEllipseAlways) {
     s.targets[5].yaw_deg = -90.0;
     s.targets[5].pitch_deg = -60.0;
     if (seed % 2 == 0) s.start = {-90.0, -60.0, 50.0, 0.0};
-    const ScriptPlan plan = ScriptPlanOf(s);
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame f = EvaluateScriptFrame(plan, i);
       const double rho = OculomotorRadius(plan.oculomotor_range, f.eye_yaw_deg,
@@ -432,7 +436,7 @@ TEST(ScriptPitchTest, YawOnlyScriptsHaveEveryPitchChannelExactlyZero) {
       GazeScript s = RandomScript(seed, 10, 0.02, 2.0, false, mode, 120.0);
       s.blinks = true;
       s.seed = seed;
-      const ScriptPlan plan = ScriptPlanOf(s);
+      const internal::ScriptPlanData plan = ScriptDataOf(s);
       for (uint32_t i = 0; i < plan.frame_count; ++i) {
         const Frame f = EvaluateScriptFrame(plan, i);
         ASSERT_TRUE(SameBits(f.head_pitch_deg, 0.0)) << i;
@@ -458,9 +462,9 @@ TEST(ScriptMirrorTest, NegatedYawsOrPitchesGiveNegatedChannels) {
         yaw.targets[k].yaw_deg = -s.targets[k].yaw_deg;
         pitch.targets[k].pitch_deg = -s.targets[k].pitch_deg;
       }
-      const ScriptPlan p = ScriptPlanOf(s);
-      const ScriptPlan py = ScriptPlanOf(yaw);
-      const ScriptPlan pp = ScriptPlanOf(pitch);
+      const internal::ScriptPlanData p = ScriptDataOf(s);
+      const internal::ScriptPlanData py = ScriptDataOf(yaw);
+      const internal::ScriptPlanData pp = ScriptDataOf(pitch);
       ASSERT_EQ(py.frame_count, p.frame_count);
       ASSERT_EQ(pp.frame_count, p.frame_count);
       for (uint32_t i = 0; i < p.frame_count; ++i) {
@@ -486,16 +490,16 @@ TEST(ScriptLengthTest, EndTimeGivenOrImplied) {
   s.targets = {{0.5, 30.0, 0.0, 0.0}, {1.0, -10.0, 5.0, 3.0}};
   s.fps = 30.0;
   // Implied: shift 1 ends at 1.0 + max(3.0, t_E4, t_H3) = 4.0.
-  ScriptPlan plan = ScriptPlanOf(s);
+  internal::ScriptPlanData plan = ScriptDataOf(s);
   EXPECT_NEAR(plan.end_time_s, 4.0, 1e-12);
   EXPECT_EQ(plan.frame_count, 121u);  // ceil(120 - 1e-9) + 1.
   // Given: exactly end_time_s, even when it cuts the last shift short.
   s.end_time_s = 1.2;
-  plan = ScriptPlanOf(s);
+  plan = ScriptDataOf(s);
   EXPECT_EQ(plan.end_time_s, 1.2);
   EXPECT_EQ(plan.frame_count, 37u);
   s.end_time_s = 0.1;  // Before the first onset: the start pose only.
-  plan = ScriptPlanOf(s);
+  plan = ScriptDataOf(s);
   EXPECT_EQ(plan.frame_count, 4u);
   for (uint32_t i = 0; i < 4; ++i) {
     EXPECT_EQ(EvaluateScriptFrame(plan, i).eye_phase, EyePhase::kFixation);
@@ -507,7 +511,7 @@ TEST(ScriptTargetIndexTest, IndexFromOnsetToNextOnset) {
   s.targets = {
       {0.25, 10.0, 0.0, 0.0}, {0.5, 20.0, 0.0, 0.0}, {0.75, 30.0, 0.0, 0.0}};
   s.fps = 100.0;
-  const ScriptPlan plan = ScriptPlanOf(s);
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
   for (uint32_t i = 0; i < plan.frame_count; ++i) {
     const uint32_t expected = i < 50 ? 0 : i < 75 ? 1 : 2;
     ASSERT_EQ(EvaluateScriptFrame(plan, i).target_index, expected) << i;
@@ -521,8 +525,8 @@ TEST(ScriptDeterminismTest, FramesIndependentOfStartFrameAndChunking) {
     GazeScript s = RandomScript(77, 12, 0.05, 1.5, true, mode, 240.0);
     s.blinks = true;
     s.seed = 0xDEADBEEFCAFEF00DULL;
-    const ScriptPlan plan = ScriptPlanOf(s);
-    const ScriptPlan again = ScriptPlanOf(s);  // Another replica.
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
+    const internal::ScriptPlanData again = ScriptDataOf(s);  // Another replica.
     const uint32_t n = plan.frame_count;
     std::vector<Frame> reference(n);
     for (uint32_t i = 0; i < n; ++i)

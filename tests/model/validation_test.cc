@@ -146,16 +146,37 @@ TEST(InvalidRequestTest, MessageShowsTheValueReceived) {
 }
 
 TEST(InvalidRequestTest, UnknownModeIsRejected) {
-  // 3 is the first value past kNatural; -1 and 7 further out.
-  for (int bad : {3, 7, -1}) {
+  // 0 is the wire's UNSPECIFIED, which a front end maps to kGazeLocked
+  // before it builds a request; 4 is the first value past kNatural; -1 and 7
+  // further out.
+  for (int bad : {0, 4, 7, -1}) {
     GazeRequest r = ValidRequest();
     r.mode = static_cast<SynthesisMode>(bad);
     const absl::Status status = ValidateGazeRequest(r);
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << bad;
     EXPECT_EQ(InvalidField(status), kModeField) << bad;
-    EXPECT_THAT(std::string(status.message()),
-                HasSubstr("mode must be GAZE_LOCKED, PAPER or NATURAL"));
+    EXPECT_EQ(std::string(status.message()),
+              "mode must be GAZE_LOCKED, PAPER or NATURAL; got " +
+                  std::to_string(bad));
     EXPECT_FALSE(MakeGazePlan(r).ok()) << bad;
+    EXPECT_EQ(SynthesisModeName(r.mode), "UNKNOWN") << bad;
+  }
+}
+
+TEST(InvalidRequestTest, ModesHaveTheWireNumbers) {
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kGazeLocked), 1);
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kPaper), 2);
+  EXPECT_EQ(static_cast<int>(SynthesisMode::kNatural), 3);
+  // Every mode is served (each switch on the mode knows it).
+  for (SynthesisMode mode : {SynthesisMode::kGazeLocked, SynthesisMode::kPaper,
+                             SynthesisMode::kNatural}) {
+    GazeRequest r = ValidRequest();
+    r.mode = mode;
+    EXPECT_TRUE(ValidateSynthesisMode(mode).ok());
+    const absl::StatusOr<GazePlan> plan = MakeGazePlan(r);
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    EXPECT_EQ(plan->request.mode, mode);
+    EXPECT_NE(SynthesisModeName(mode), "UNKNOWN");
   }
 }
 

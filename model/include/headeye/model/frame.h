@@ -1,7 +1,14 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// Sampling a GazePlan: one frame by index, in O(1), without state.
+// Frames: what a clip (clip.h) produces, one per index i at i / fps
+// seconds, and the deprecated functions that sample a GazePlan directly
+// (one frame by index, in O(1), without state).
+//
+//   std::vector<headeye::Frame> frames(clip.frame_count());
+//   clip.Evaluate(0, absl::MakeSpan(frames));
+//   frames[10].gaze_yaw_deg;                         // degrees
+//   headeye::EyePhaseName(frames[10].eye_phase);     // "SACCADE"
 
 #ifndef HEADEYE_MODEL_FRAME_H_
 #define HEADEYE_MODEL_FRAME_H_
@@ -22,7 +29,7 @@ std::string_view EyePhaseName(EyePhase phase);
 std::string_view HeadPhaseName(HeadPhase phase);
 
 struct Frame {
-  uint32_t index = 0;         // 0-based frame number, < plan.frame_count.
+  uint32_t index = 0;         // 0-based frame number, < the clip's N.
   double time_s = 0.0;        // index / fps, seconds from target onset
                               // (from the clip's start for a script).
   double head_yaw_deg = 0.0;  // Head relative to its initial facing.
@@ -31,8 +38,8 @@ struct Frame {
   EyePhase eye_phase = EyePhase::kLatency;
   HeadPhase head_phase = HeadPhase::kLatency;
   // Gaze scripts (script.h) fill the fields below; a single shift
-  // (EvaluateFrame) is horizontal, has no blinks and one target, so it
-  // leaves them all 0.
+  // (Clip::MakeShift) is horizontal, has no blinks and one target, so they
+  // are all 0 there (and its outputs leave them out: ChannelSet).
   double head_pitch_deg = 0.0;  // + up, head relative to its initial facing.
   double eye_pitch_deg = 0.0;   // + up, eye relative to the head.
   double gaze_pitch_deg = 0.0;  // head_pitch_deg + eye_pitch_deg.
@@ -47,20 +54,21 @@ struct Frame {
 // in [0, 1]: g(0) = 0 (b > 0), g(1) = 1.
 double Shape(double u, const ShapeConstants& shape);
 
-// The curves at time `time_s` (seconds, any finite value; t < 0 is before
-// onset). Exposed so tests can probe the continuous curves between frames.
-// Returns head, eye, gaze and phases; `index` is left 0.
+// Deprecated: Clip::EvaluateAt. The curves at time `time_s` (seconds, any
+// finite value; t < 0 is before onset, LATENCY). Returns head, eye, gaze and
+// phases; `index` is left 0.
 Frame EvaluateAt(const GazePlan& plan, double time_s);
 
-// Frame `index` of the clip. Precondition: index < plan.frame_count (use
-// CheckStartFrame for input from outside). Pure and O(1).
+// Deprecated: Clip::EvaluateFrame. Frame `index` of the clip; index <
+// plan.frame_count (checked: use CheckStartFrame for input from outside).
+// Pure and O(1).
 Frame EvaluateFrame(const GazePlan& plan, uint32_t index);
 
-// Frames [first, first + out.size()) into `out`, each the same bits as
-// EvaluateFrame's. The way to fill a buffer or a chunk: the mode is chosen
-// once per call, not per frame, which makes a frame about a third cheaper
-// than a loop of EvaluateFrame calls (docs/performance.md). `out` must not
-// overlap `plan`. Precondition: first + out.size() <= plan.frame_count.
+// Deprecated: Clip::Evaluate. Frames [first, first + out.size()) into
+// `out`, each the same bits as EvaluateFrame's. The mode is chosen once per
+// call, not per frame, which makes a frame about a third cheaper than a
+// loop of EvaluateFrame calls (docs/performance.md). Checked: `out` does not
+// overlap `plan` and first + out.size() <= plan.frame_count.
 void EvaluateFrames(const GazePlan& plan, uint32_t first,
                     absl::Span<Frame> out);
 

@@ -2,6 +2,11 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // Text for doubles that reads back to the same bits.
+//
+//   headeye::FormatShortest(0.1);       // "0.1"
+//   headeye::FormatShortest(-0.0);      // "-0"
+//   std::string line = "t=";
+//   headeye::AppendShortest(1e-5, &line);  // "t=1e-05"
 
 #ifndef HEADEYE_MODEL_NUMBERS_H_
 #define HEADEYE_MODEL_NUMBERS_H_

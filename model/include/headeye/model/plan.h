@@ -1,12 +1,17 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// A GazePlan is everything a request fixes before any frame is sampled: the
-// parameters at (A, T), the timeline of every part, the head share and the
-// clip's length. It is computed once per request (MakeGazePlan) and frames
-// are then evaluated from it by index (frame.h), so any single frame or any
-// suffix of the clip costs the same as computing it in order and no clip has
-// to be held in memory whole.
+// A GazePlan is the plan view of a single-shift clip: everything a request
+// fixes before any frame is sampled, the parameters at (A, T), the timeline
+// of every part, the head share and the clip's length. It is what the Plan
+// RPC returns and what an engine reads to evaluate frames itself; the clip
+// that synthesizes the frames is a Clip (clip.h).
+//
+//   absl::StatusOr<headeye::Clip> clip = headeye::Clip::MakeShift(
+//       {.angle_deg = 55, .display_time_s = 2, .fps = 60});
+//   const headeye::GazePlan& plan = *clip->plan();
+//   plan.head_movement.start_s;   // t_H2, seconds from the onset.
+//   plan.head_share;              // r in [0, 1].
 
 #ifndef HEADEYE_MODEL_PLAN_H_
 #define HEADEYE_MODEL_PLAN_H_
@@ -130,21 +135,16 @@ struct GazePlan {
   uint32_t frame_count = 0;
 };
 
-// Validates `request` (ValidateGazeRequest) and `tables`
-// (ValidateModelTables) and computes the plan. Errors are INVALID_ARGUMENT.
+// Deprecated: Clip::MakeShift, whose plan() is this plan. Validates
+// `request` (ValidateGazeRequest) and `tables` (ValidateModelTables) and
+// computes the plan. Errors are INVALID_ARGUMENT.
 absl::StatusOr<GazePlan> MakeGazePlan(
     const GazeRequest& request,
     const ModelTables& tables = DefaultModelTables());
 
-// The parameters at |angle| = abs_angle_deg and display time
-// display_time_s (clamped to the rows), negatives clamped to 0. Exposed for
-// tests and calibration tools; `tables` must be valid.
-ParameterSet<double> EvaluateParameters(const ModelTables& tables,
-                                        double abs_angle_deg,
-                                        double display_time_s);
-
-// OK when frames can be served from `start_frame` on, OUT_OF_RANGE naming N
-// otherwise (api-contract.md: start_frame >= N).
+// Deprecated: Clip::CheckStartFrame. OK when frames can be served from
+// `start_frame` on, OUT_OF_RANGE naming N otherwise (api-contract.md:
+// start_frame >= N).
 absl::Status CheckStartFrame(const GazePlan& plan, uint32_t start_frame);
 
 }  // namespace headeye

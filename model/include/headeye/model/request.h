@@ -1,7 +1,16 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// What a caller asks for: one horizontal gaze shift from straight ahead.
+// What a caller asks for: one horizontal gaze shift from straight ahead,
+// made into a clip by Clip::MakeShift (clip.h). Bounds are limits.h's.
+//
+//   headeye::GazeRequest request;
+//   request.angle_deg = -30;        // [-90, 90] degrees
+//   request.display_time_s = 1.5;   // (0, 60] seconds
+//   request.fps = 29.97;            // (0, 1000] Hz
+//   request.mode = headeye::SynthesisMode::kNatural;
+//   absl::Status valid = headeye::ValidateGazeRequest(request);
+//   headeye::InvalidField(valid);   // "" when valid, else e.g. "fps"
 
 #ifndef HEADEYE_MODEL_REQUEST_H_
 #define HEADEYE_MODEL_REQUEST_H_
@@ -10,32 +19,34 @@
 #include <string_view>
 
 #include "absl/status/status.h"
+#include "headeye/model/limits.h"
 
 namespace headeye {
 
-// How the curves are built from the model's parameters.
-enum class SynthesisMode {
+// How the curves are built from the model's parameters. The values are the
+// wire's (headeye.v1.SynthesisMode), so a front end casts a known wire
+// value; the wire's UNSPECIFIED (0) is served as kGazeLocked by the front
+// end and is not a SynthesisMode. Validation refuses any other value.
+enum class SynthesisMode : int {
   // The default: the paper's timing, head share and shapes, with the gaze
   // held exactly on the target once the saccade lands (model-spec section 5).
-  kGazeLocked,
+  kGazeLocked = 1,
   // The paper's equations literally, including their overshoot for small
   // targets (model-spec section 4).
-  kPaper,
+  kPaper = 2,
   // GAZE_LOCKED's timing, head share and final gaze with human kinematics:
   // main-sequence saccades with skewed velocity profiles, minimum-jerk head
   // movement, the eye's range approached through a C1 soft limit
   // (behaviour-spec section 1; docs/model.md, "NATURAL").
-  kNatural,
+  kNatural = 3,
 };
 
-// "GAZE_LOCKED", "PAPER" or "NATURAL".
+// "GAZE_LOCKED", "PAPER" or "NATURAL"; "UNKNOWN" for any other value.
 std::string_view SynthesisModeName(SynthesisMode mode);
 
-// Inclusive and exclusive bounds of the request's fields. Every bound is part
-// of the wire contract (api-contract.md, Errors).
-inline constexpr double kMaxAbsAngleDeg = 90.0;   // angle in [-90, 90].
-inline constexpr double kMaxDisplayTimeS = 60.0;  // display time in (0, 60].
-inline constexpr double kMaxFps = 1000.0;         // fps in (0, 1000].
+// OK for the three modes; INVALID_ARGUMENT naming `mode` otherwise, e.g.
+// "mode must be GAZE_LOCKED, PAPER or NATURAL; got 7".
+absl::Status ValidateSynthesisMode(SynthesisMode mode);
 
 struct GazeRequest {
   // Target yaw, degrees, in [-90, 90]; positive and negative are mirror
@@ -51,15 +62,10 @@ struct GazeRequest {
   SynthesisMode mode = SynthesisMode::kGazeLocked;
 };
 
-// Names of the fields as the wire contract spells them. A status returned by
-// ValidateGazeRequest carries the offending one as the payload under
-// kFieldPayloadUrl, so a front end (the CLI) can name its own flag for it.
+// A status returned by ValidateGazeRequest (and the other validators)
+// carries the offending field's path (limits.h: kAngleField, ...) as the
+// payload under this URL, so a front end (the CLI) can name its own flag.
 inline constexpr char kFieldPayloadUrl[] = "headeye.dev/field";
-inline constexpr char kAngleField[] = "angle_deg";
-inline constexpr char kDisplayTimeField[] = "display_time_s";
-inline constexpr char kFpsField[] = "fps";
-inline constexpr char kModeField[] = "mode";
-inline constexpr char kStartFrameField[] = "start_frame";
 
 // OK, or INVALID_ARGUMENT for the first field that is NaN, infinite or out of
 // range, with a message naming the field, its range and the value received,

@@ -4,6 +4,11 @@
 // The model's data: the paper's Tables 1-3 (model-spec section 2) as one
 // value type, so that a model calibrated from new recordings can replace the
 // embedded default without touching the synthesis code.
+//
+//   headeye::ModelTables tables = headeye::DefaultModelTables();
+//   tables.oculomotor_range_deg = 45;          // degrees, finite, > 0
+//   if (absl::Status s = headeye::ValidateModelTables(tables); !s.ok()) ...
+//   headeye::Clip::Make(script, tables);       // clip.h
 
 #ifndef HEADEYE_MODEL_TABLES_H_
 #define HEADEYE_MODEL_TABLES_H_

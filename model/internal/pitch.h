@@ -6,19 +6,16 @@
 // share of a gaze shift. Both are the project's decisions; docs/model.md,
 // "Gaze scripts", gives the human data they rest on.
 
-#ifndef HEADEYE_MODEL_PITCH_H_
-#define HEADEYE_MODEL_PITCH_H_
+#ifndef HEADEYE_MODEL_INTERNAL_PITCH_H_
+#define HEADEYE_MODEL_INTERNAL_PITCH_H_
 
+#include "headeye/model/limits.h"
 #include "headeye/model/tables.h"
 
 namespace headeye {
 
-// The vertical semi-axis of the oculomotor range as a fraction of the
-// horizontal one (the tables' oculomotor_range_deg, 50 degrees for the
-// paper's): 0.8, so 40 degrees. Human horizontal range is about +-55 degrees
-// (Guitton and Volle 1987), vertical about 43 up and 47 down in young adults
-// (Huaman and Sharpe 1993): about 0.8 of the horizontal, taken symmetric.
-inline constexpr double kVerticalRangeRatio = 0.8;
+// kVerticalRangeRatio, the ellipse's vertical semi-axis over its horizontal
+// one, is a bound of the start pose and so in limits.h.
 
 // The head's share of the vertical part of a shift as a fraction of its
 // share of the horizontal part (the paper's r): 0.6. Freedman and Sparks
@@ -71,4 +68,4 @@ bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
 
 }  // namespace headeye
 
-#endif  // HEADEYE_MODEL_PITCH_H_
+#endif  // HEADEYE_MODEL_INTERNAL_PITCH_H_

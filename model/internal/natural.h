@@ -6,13 +6,13 @@
 // (plan.cc) both call it, so the plan's phase boundaries come from exactly
 // the arithmetic the frames use.
 
-#ifndef HEADEYE_MODEL_NATURAL_H_
-#define HEADEYE_MODEL_NATURAL_H_
+#ifndef HEADEYE_MODEL_INTERNAL_NATURAL_H_
+#define HEADEYE_MODEL_INTERNAL_NATURAL_H_
 
 #include <cmath>
 
 #include "headeye/model/plan.h"
-#include "headeye/model/profiles.h"
+#include "model/internal/profiles.h"
 
 namespace headeye::internal {
 
@@ -86,4 +86,4 @@ inline bool NaturalEyeInBand(const GazePlan& plan, const NaturalState& st) {
 
 }  // namespace headeye::internal
 
-#endif  // HEADEYE_MODEL_NATURAL_H_
+#endif  // HEADEYE_MODEL_INTERNAL_NATURAL_H_

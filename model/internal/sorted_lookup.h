@@ -6,8 +6,8 @@
 // still right, as it is for consecutive frames of a stream. The answer is
 // the same with any hint, so frames never depend on how they were asked for.
 
-#ifndef HEADEYE_MODEL_SORTED_LOOKUP_H_
-#define HEADEYE_MODEL_SORTED_LOOKUP_H_
+#ifndef HEADEYE_MODEL_INTERNAL_SORTED_LOOKUP_H_
+#define HEADEYE_MODEL_INTERNAL_SORTED_LOOKUP_H_
 
 #include <algorithm>
 #include <cstddef>
@@ -38,4 +38,4 @@ std::ptrdiff_t LastAtOrBefore(const std::vector<T>& v, double t, size_t hint,
 
 }  // namespace headeye::internal
 
-#endif  // HEADEYE_MODEL_SORTED_LOOKUP_H_
+#endif  // HEADEYE_MODEL_INTERNAL_SORTED_LOOKUP_H_

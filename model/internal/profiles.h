@@ -15,8 +15,8 @@
 // respect to u; multiply a u-derivative by amplitude / duration^k for
 // degrees per second^k.
 
-#ifndef HEADEYE_MODEL_PROFILES_H_
-#define HEADEYE_MODEL_PROFILES_H_
+#ifndef HEADEYE_MODEL_INTERNAL_PROFILES_H_
+#define HEADEYE_MODEL_INTERNAL_PROFILES_H_
 
 #include <cmath>
 
@@ -246,4 +246,4 @@ inline Quintic MinimumJerkFromState(double p0, double v0, double a0, double p1,
 
 }  // namespace headeye
 
-#endif  // HEADEYE_MODEL_PROFILES_H_
+#endif  // HEADEYE_MODEL_INTERNAL_PROFILES_H_

@@ -15,8 +15,8 @@
 // slot's number when a frame needs them, so a script of any length plans in
 // memory proportional to its number of targets.
 
-#ifndef HEADEYE_MODEL_BLINKS_H_
-#define HEADEYE_MODEL_BLINKS_H_
+#ifndef HEADEYE_MODEL_INTERNAL_BLINKS_H_
+#define HEADEYE_MODEL_INTERNAL_BLINKS_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -234,4 +234,4 @@ double EyelidClosureAt(const BlinkPlan& plan, double time_s,
 
 }  // namespace headeye
 
-#endif  // HEADEYE_MODEL_BLINKS_H_
+#endif  // HEADEYE_MODEL_INTERNAL_BLINKS_H_
