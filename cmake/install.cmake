@@ -37,6 +37,8 @@ endfunction()
 headeye_install_component(model headeye_model)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/model/include/headeye
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/model/include/headeye/model/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/headeye/model)
 
 headeye_install_component(proto headeye_proto)
 install(FILES ${PROJECT_BINARY_DIR}/proto/gen/headeye/v1/headeye.pb.h
