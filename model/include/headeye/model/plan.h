@@ -44,27 +44,30 @@ struct PartPlan {
 // sign of the target like the GazePlan's parts.
 struct NaturalPlan {
   // The desired gaze G*: the main-sequence saccade that drives the eye,
-  // [t_E2, t_E2 + D) with D = kNaturalSaccadeDurationScale * (21 ms +
-  // 2.2 ms/deg * A), moving s*A along SkewedMinimumJerk(u, saccade_skew).
+  // [t_E2, t_E2 + D) with D = 1.15 * (21 ms + 2.2 ms/deg * A), seconds,
+  // moving s*A along the skewed minimum-jerk profile: minimum jerk's two
+  // halves stretched so that the fraction saccade_skew of D accelerates.
   // The shape field is unused. Where the eye can follow G* (|G* - H| within
   // OMR - soft_limit_width_deg), the gaze is G* exactly.
   PartPlan desired_gaze;
   // Van Opstal and Van Gisbergen's skewness of that saccade: the fraction
-  // of D spent accelerating, SaccadeSkew(D), in [1/3, 0.45].
+  // of D spent accelerating, in [1/3, 0.45]: 0.45 for the shortest saccade
+  // falling towards 1/3 with D (docs/model.md, "NATURAL").
   double saccade_skew = 0.0;
   // G*'s peak velocity, s * (15/8) * A / D, deg/s, reached at
   // t_E2 + saccade_skew * D.
   double desired_gaze_peak_velocity_deg_s = 0.0;
   // The head's peak velocity, s * (15/8) * r * A / T^H_2, deg/s, at the
-  // middle of head_movement (MinimumJerk over it); 0 for a zero-length head
-  // movement, which is a step.
+  // middle of head_movement (minimum jerk over it); 0 for a zero-length
+  // head movement, which is a step.
   double head_peak_velocity_deg_s = 0.0;
-  // The eye's soft limit: eye = s * SoftLimit(|G* - H|, OMR, w) with the
-  // band's half-width w = soft_limit_width_deg * R / (R +
-  // soft_limit_release_deg), R = |head end - H| + |s A - G*| the travel
-  // left (SoftLimitWidth), degrees.
-  double soft_limit_width_deg = 0.0;    // w0 = kSoftLimitWidthFraction * OMR.
-  double soft_limit_release_deg = 0.0;  // R0 = kSoftLimitReleaseFraction * OMR.
+  // The eye's soft limit: the demand x = |G* - H| is the eye's angle
+  // where x <= OMR - w, OMR beyond OMR + w, and x - (x - OMR + w)^2 / (4 w)
+  // between (C1 throughout), times s, with the band's half-width
+  // w = soft_limit_width_deg * R / (R + soft_limit_release_deg),
+  // R = |head end - H| + |s A - G*| the travel left, degrees.
+  double soft_limit_width_deg = 0.0;    // w0 = 0.1 * OMR, degrees.
+  double soft_limit_release_deg = 0.0;  // R0 = 0.05 * OMR, degrees.
   // Where the gaze comes to rest, s * min(A, r * A + OMR) degrees: the
   // target wherever the head's end + OMR reaches it (as GAZE_LOCKED).
   double final_gaze_deg = 0.0;
