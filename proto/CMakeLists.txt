@@ -146,3 +146,13 @@ target_link_libraries(headeye_model_file
 # file test checks the committed file is byte for byte what this writes.
 add_executable(headeye_write_paper_model write_paper_model.cc)
 target_link_libraries(headeye_write_paper_model PRIVATE headeye_model_file)
+
+# Strict JSON in front of protobuf's JSON parser (trailing commas, single
+# quotes, repeated keys and fields given in both spellings are refused,
+# naming line:column and the field path), for the CLI and the server.
+add_library(headeye_strict_json strict_json.cc)
+add_library(headeye::strict_json ALIAS headeye_strict_json)
+set_target_properties(headeye_strict_json PROPERTIES EXPORT_NAME strict_json)
+target_include_directories(headeye_strict_json PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(headeye_strict_json PUBLIC protobuf::libprotobuf
+  headeye::model absl::status PRIVATE absl::strings absl::cord)

@@ -8,3 +8,4 @@ add_test(NAME proto.buf_lint
   COMMAND ${PROJECT_SOURCE_DIR}/tools/node_modules/.bin/buf lint
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(proto.buf_lint PROPERTIES LABELS proto TIMEOUT 120)
+headeye_test(headeye_strict_json_test LABEL proto SOURCES strict_json_test.cc LIBS headeye::strict_json)
