@@ -17,12 +17,24 @@ target_link_libraries(headeye_client
   PRIVATE headeye_wire headeye_health_proto absl::strings)
 
 # The headeye CLI: everything but flag parsing lives in headeye_cli so tests
-# can call RunCli directly.
+# can call RunCli directly; each command is one file under cli/commands/,
+# registered in the table of cli/commands.cc.
 if(HEADEYE_BUILD_CLI)
-  add_library(headeye_cli STATIC cli/cli.cc cli/script_command.cc)
+  add_library(headeye_cli STATIC
+    cli/cli.cc
+    cli/clip.cc
+    cli/commands.cc
+    cli/commands/health_command.cc
+    cli/commands/models_command.cc
+    cli/commands/plan_command.cc
+    cli/commands/plot_command.cc
+    cli/commands/script_command.cc
+    cli/commands/synth_command.cc
+  )
   target_include_directories(headeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(headeye_cli PUBLIC headeye::client headeye::export
-    headeye_wire headeye::model_file headeye_common absl::statusor
+    headeye_wire headeye::strict_json headeye::model_file headeye_common
+    absl::statusor
     absl::strings absl::time)
   if(HEADEYE_BUILD_PLOT)
     target_link_libraries(headeye_cli PUBLIC headeye::plot)
@@ -37,7 +49,7 @@ if(HEADEYE_BUILD_CLI)
   endif()
 
   add_executable(headeye cli/main.cc)
-  target_link_libraries(headeye PRIVATE headeye_cli absl::flags absl::flags_parse
+  target_link_libraries(headeye PRIVATE headeye_cli gRPC::gpr absl::flags
     absl::flags_usage absl::flags_reflection)
   install(TARGETS headeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

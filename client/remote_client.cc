@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <variant>
 
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
@@ -157,48 +158,49 @@ class RemoteClient final : public Client {
         stub_(v1::HeadEyeService::NewStub(channel_)),
         options_(std::move(options)) {}
 
-  absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
-                          const FrameSink& sink) override {
+  // A single shift streams from the Synthesize RPC (one frame a message),
+  // a script from SynthesizeScript (chunks of frames); both through the
+  // one resume loop, so they resume, retry and check frames alike.
+  absl::Status SynthesizeClip(const ClipSource& source, uint32_t start_frame,
+                              const FrameSink& sink) override {
+    if (const GazeRequest* request = std::get_if<GazeRequest>(&source)) {
+      // Built once: a resumed attempt changes only start_frame.
+      v1::GazeRequest proto =
+          wire::RequestToProto(*request, start_frame, options_.model);
+      return Resume(start_frame, [&](uint32_t* next, Deadline deadline) {
+        proto.set_start_frame(*next);
+        return StreamAttempt<v1::HeadEyeFrame>(
+            deadline,
+            [&](grpc::ClientContext* context) {
+              return stub_->Synthesize(context, proto);
+            },
+            [&](const v1::HeadEyeFrame& message) {
+              return Deliver(message, sink, next);
+            });
+      });
+    }
+    v1::GazeScript proto = wire::ScriptToProto(std::get<GazeScript>(source),
+                                               start_frame, 0, options_.model);
     return Resume(start_frame, [&](uint32_t* next, Deadline deadline) {
-      grpc::ClientContext context;
-      context.set_deadline(deadline);
-      std::unique_ptr<grpc::ClientReader<v1::HeadEyeFrame>> reader =
-          stub_->Synthesize(
-              &context, wire::RequestToProto(request, *next, options_.model));
-      v1::HeadEyeFrame message;
-      absl::Status stopped;  // Why the client stopped reading, if it did.
-      while (stopped.ok() && reader->Read(&message)) {
-        stopped = Deliver(message, sink, next);
-      }
-      return EndAttempt(stopped, context, *reader);
-    });
-  }
-
-  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
-                                const FrameSink& sink) override {
-    // Built once: a resumed attempt changes only start_frame.
-    v1::GazeScript proto =
-        wire::ScriptToProto(script, start_frame, 0, options_.model);
-    return Resume(start_frame, [&](uint32_t* next, Deadline deadline) {
-      grpc::ClientContext context;
-      context.set_deadline(deadline);
       proto.set_start_frame(*next);
-      std::unique_ptr<grpc::ClientReader<v1::FrameChunk>> reader =
-          stub_->SynthesizeScript(&context, proto);
-      v1::FrameChunk chunk;
-      absl::Status stopped;
-      while (stopped.ok() && reader->Read(&chunk)) {
-        if (chunk.frames_size() == 0) {
-          stopped = absl::DataLossError(
-              absl::StrCat("the server sent an empty chunk where frame ", *next,
-                           " was due"));
-        }
-        for (const v1::HeadEyeFrame& message : chunk.frames()) {
-          if (!stopped.ok()) break;
-          stopped = Deliver(message, sink, next);
-        }
-      }
-      return EndAttempt(stopped, context, *reader);
+      return StreamAttempt<v1::FrameChunk>(
+          deadline,
+          [&](grpc::ClientContext* context) {
+            return stub_->SynthesizeScript(context, proto);
+          },
+          [&](const v1::FrameChunk& chunk) {
+            if (chunk.frames_size() == 0) {
+              return absl::DataLossError(
+                  absl::StrCat("the server sent an empty chunk where frame ",
+                               *next, " was due"));
+            }
+            for (const v1::HeadEyeFrame& message : chunk.frames()) {
+              if (absl::Status s = Deliver(message, sink, next); !s.ok()) {
+                return s;
+              }
+            }
+            return absl::OkStatus();
+          });
     });
   }
 
@@ -223,8 +225,8 @@ class RemoteClient final : public Client {
   // `attempt(&next, deadline)` makes one call from next on and advances
   // next past every frame it delivered to the sink, returning the call's
   // status (or the sink's). UNAVAILABLE is retried from the next frame
-  // missing, with backoff reset by progress; the call fails fast, as in
-  // CallWithRetries.
+  // missing, with backoff reset by progress; DEADLINE_EXCEEDED after
+  // progress goes on at once; the call fails fast, as in CallWithRetries.
   template <typename Attempt>
   absl::Status Resume(uint32_t start_frame, Attempt attempt) {
     uint32_t next = start_frame;
@@ -243,8 +245,31 @@ class RemoteClient final : public Client {
           next > start_frame && attempt_start == next) {
         return absl::OkStatus();
       }
+      // The attempt's deadline cut a stream that was making progress (a
+      // long clip, or a sink that reads slowly and holds the server back by
+      // flow control): the deadline is per attempt, so the next one goes
+      // on from the frame missing, at once. An attempt that delivered
+      // nothing in its whole deadline ends the call.
+      if (status.code() == absl::StatusCode::kDeadlineExceeded &&
+          next != attempt_start) {
+        continue;
+      }
       if (!retrier.ShouldRetry(status)) return status;
     }
+  }
+
+  // One streaming call made with `open(context)` under `deadline`, each
+  // message handed to `take` until the stream ends or `take` refuses one:
+  // the attempt's status (EndAttempt).
+  template <typename Message, typename Open, typename Take>
+  static absl::Status StreamAttempt(Deadline deadline, Open open, Take take) {
+    grpc::ClientContext context;
+    context.set_deadline(deadline);
+    auto reader = open(&context);
+    Message message;
+    absl::Status stopped;  // Why the client stopped reading, if it did.
+    while (stopped.ok() && reader->Read(&message)) stopped = take(message);
+    return EndAttempt(stopped, context, *reader);
   }
 
   // Hands frame `message`, which must be frame *next, to the sink and

@@ -71,7 +71,7 @@ std::string BvhText(const ClipBuffer& clip) {
       "Zrotation\n");
   AppendChildJoint(kLeftEyeJoint, kLeftEyeOffsetM, kEyeEndSiteM, &out);
   AppendChildJoint(kRightEyeJoint, kRightEyeOffsetM, kEyeEndSiteM, &out);
-  const bool lids = clip.info().script_channels;
+  const bool lids = clip.info().channels.eyelid;
   if (lids) {
     AppendChildJoint(kLeftUpperLidJoint, kLeftEyeOffsetM, kLidEndSiteM, &out);
     AppendChildJoint(kRightUpperLidJoint, kRightEyeOffsetM, kLidEndSiteM, &out);

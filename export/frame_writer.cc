@@ -41,14 +41,14 @@ class TextWriter : public FrameWriter {
     if (begun_) return absl::FailedPreconditionError("Begin called twice");
     if (absl::Status s = ValidateClipInfo(info); !s.ok()) return s;
     begun_ = true;
-    script_channels_ = info.script_channels;
+    channels_ = info.channels;
     return absl::OkStatus();
   }
 
   std::ostream* out_;
   std::string buffer_;
   bool begun_ = false;
-  bool script_channels_ = false;
+  ChannelSet channels_;
 };
 
 class CsvWriter final : public TextWriter {
@@ -57,13 +57,11 @@ class CsvWriter final : public TextWriter {
 
   absl::Status Begin(const ClipInfo& info) override {
     if (absl::Status s = StartClip(info); !s.ok()) return s;
-    absl::StrAppend(&buffer_, kCsvHeader);
-    if (script_channels_) absl::StrAppend(&buffer_, ",", kCsvScriptColumns);
-    buffer_.push_back('\n');
+    absl::StrAppend(&buffer_, CsvHeader(channels_), "\n");
     return absl::OkStatus();
   }
   absl::Status Write(const Frame& frame) override {
-    AppendCsvRow(frame, &buffer_, script_channels_);
+    AppendCsvRow(frame, &buffer_, channels_);
     buffer_.push_back('\n');
     MaybeFlush();
     return absl::OkStatus();
@@ -89,15 +87,19 @@ class JsonlWriter final : public TextWriter {
                     std::string(EyePhaseName(frame.eye_phase)),
                     "\",\"head_phase\":\"",
                     std::string(HeadPhaseName(frame.head_phase)), "\"");
-    if (script_channels_) {
+    if (channels_.pitch) {
       buffer_.append(",\"head_pitch_deg\":");
       AppendShortest(frame.head_pitch_deg, &buffer_);
       buffer_.append(",\"eye_pitch_deg\":");
       AppendShortest(frame.eye_pitch_deg, &buffer_);
       buffer_.append(",\"gaze_pitch_deg\":");
       AppendShortest(frame.gaze_pitch_deg, &buffer_);
+    }
+    if (channels_.eyelid) {
       buffer_.append(",\"eyelid_closure\":");
       AppendShortest(frame.eyelid_closure, &buffer_);
+    }
+    if (channels_.target) {
       absl::StrAppend(&buffer_, ",\"target_index\":", frame.target_index);
     }
     buffer_.append("}\n");
@@ -126,7 +128,15 @@ absl::Status ValidateClipInfo(const ClipInfo& info) {
   return absl::OkStatus();
 }
 
-void AppendCsvRow(const Frame& frame, std::string* out, bool script_channels) {
+std::string CsvHeader(ChannelSet channels) {
+  std::string header = kCsvHeader;
+  if (channels.pitch) header += ",head_pitch_deg,eye_pitch_deg,gaze_pitch_deg";
+  if (channels.eyelid) header += ",eyelid_closure";
+  if (channels.target) header += ",target_index";
+  return header;
+}
+
+void AppendCsvRow(const Frame& frame, std::string* out, ChannelSet channels) {
   absl::StrAppend(out, frame.index, ",");
   AppendShortest(frame.time_s, out);
   out->push_back(',');
@@ -137,13 +147,18 @@ void AppendCsvRow(const Frame& frame, std::string* out, bool script_channels) {
   AppendShortest(frame.gaze_yaw_deg, out);
   absl::StrAppend(out, ",", std::string(EyePhaseName(frame.eye_phase)), ",",
                   std::string(HeadPhaseName(frame.head_phase)));
-  if (!script_channels) return;
-  for (double value : {frame.head_pitch_deg, frame.eye_pitch_deg,
-                       frame.gaze_pitch_deg, frame.eyelid_closure}) {
-    out->push_back(',');
-    AppendShortest(value, out);
+  if (channels.pitch) {
+    for (double value :
+         {frame.head_pitch_deg, frame.eye_pitch_deg, frame.gaze_pitch_deg}) {
+      out->push_back(',');
+      AppendShortest(value, out);
+    }
   }
-  absl::StrAppend(out, ",", frame.target_index);
+  if (channels.eyelid) {
+    out->push_back(',');
+    AppendShortest(frame.eyelid_closure, out);
+  }
+  if (channels.target) absl::StrAppend(out, ",", frame.target_index);
 }
 
 const std::vector<std::string>& FrameFormats() {

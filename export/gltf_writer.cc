@@ -99,7 +99,7 @@ tinygltf::Value ClipExtras(const ClipInfo& info, uint32_t first_frame) {
 tinygltf::Model BuildModel(const ClipBuffer& clip) {
   const std::vector<Frame>& frames = clip.frames();
   const double fps = clip.info().fps;
-  const bool lids = clip.info().script_channels;
+  const bool lids = clip.info().channels.eyelid;
 
   std::vector<float> times;
   std::vector<float> head_rotations;

@@ -10,121 +10,19 @@
 #include <vector>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "client/cli/script_command.h"
-#include "common/atomic_file.h"
+#include "client/cli/commands.h"
 #include "google/protobuf/util/json_util.h"
-#include "headeye/export/frame_writer.h"
 #include "headeye/model/numbers.h"
-#ifdef HEADEYE_HAVE_PLOT
-#include "headeye/plot/plot.h"
-#endif
 #include "headeye/v1/headeye.pb.h"
 #include "proto/model_file.h"
 #include "proto/wire.h"
-#ifdef HEADEYE_HAVE_CALIBRATION
-#include "client/cli/calibration_commands.h"
-#endif
 
 namespace headeye::cli {
 namespace {
-
-// A validation error from the model or the server, re-worded to lead with
-// the CLI flag for its field.
-absl::Status WithFlag(const absl::Status& status) {
-  const std::string field = InvalidField(status);
-  if (field.empty()) return status;
-  return absl::Status(
-      status.code(), absl::StrCat(FlagForField(field), ": ", status.message()));
-}
-
-absl::Status Synth(const CliOptions& options, const GazeRequest& request,
-                   Client& client, std::ostream& stdout_stream) {
-  return WriteClip(
-      options, exporter::ClipInfoFor(request, options.request.start_frame),
-      [&](const client::FrameSink& sink) {
-        absl::Status streamed =
-            client.Synthesize(request, options.request.start_frame, sink);
-        return streamed.ok() ? streamed : WithFlag(streamed);
-      },
-      stdout_stream);
-}
-
-#ifdef HEADEYE_HAVE_PLOT
-// An error about the --out image, leading with the flag.
-absl::Status OutError(const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat("--out: ", status.message()));
-}
-
-// The plan and frames [start_frame, N) of `request` from `client`, for a
-// plot panel.
-absl::StatusOr<plot::PlotCurves> FetchCurves(Client& client,
-                                             const GazeRequest& request,
-                                             uint32_t start_frame) {
-  plot::PlotCurves curves;
-  absl::StatusOr<GazePlan> plan = client.Plan(request);
-  if (!plan.ok()) return plan.status();
-  curves.plan = *std::move(plan);
-  curves.frames.reserve(curves.plan->frame_count > start_frame
-                            ? curves.plan->frame_count - start_frame
-                            : 0);
-  absl::Status streamed =
-      client.Synthesize(request, start_frame, [&curves](const Frame& frame) {
-        curves.frames.push_back(frame);
-        return absl::OkStatus();
-      });
-  if (!streamed.ok()) return streamed;
-  return curves;
-}
-
-// `headeye plot`: fetches the curves of the request (or of both modes)
-// through the back end and draws them to --out, whose extension picks SVG
-// or PNG.
-absl::Status Plot(const CliOptions& options, const GazeRequest& request,
-                  Client& client) {
-  if (options.out.empty()) {
-    return absl::InvalidArgumentError(
-        "--out: required for plot (FILE.svg or FILE.png)");
-  }
-  absl::StatusOr<plot::PlotImageFormat> format =
-      plot::PlotFormatForPath(options.out);
-  if (!format.ok()) return OutError(format.status());
-  std::vector<GazeRequest> requests = {request};
-  if (options.compare_modes) {
-    requests = {request, request, request};
-    requests[0].mode = SynthesisMode::kGazeLocked;
-    requests[1].mode = SynthesisMode::kPaper;
-    requests[2].mode = SynthesisMode::kNatural;
-  }
-  std::vector<plot::PlotCurves> panels;
-  for (const GazeRequest& r : requests) {
-    absl::StatusOr<plot::PlotCurves> curves =
-        FetchCurves(client, r, options.request.start_frame);
-    if (!curves.ok()) return WithFlag(curves.status());
-    panels.push_back(*std::move(curves));
-  }
-  plot::PlotOptions plot_options;
-  plot_options.title = plot::PlotTitle(request, !options.compare_modes);
-  plot_options.velocity = options.velocity;
-  AtomicFile file(options.out);
-  absl::StatusOr<std::ostream*> opened = file.Open();
-  if (!opened.ok()) return OutError(opened.status());
-  if (absl::Status s = plot::RenderPlot(panels, plot_options, *format, *opened);
-      !s.ok()) {
-    return OutError(s);
-  }
-  absl::Status committed = file.Commit();
-  return committed.ok() ? committed : OutError(committed);
-}
-#else
-absl::Status Plot(const CliOptions&, const GazeRequest&, Client&) {
-  return absl::UnimplementedError(
-      "plot: this headeye was built without the plot library "
-      "(HEADEYE_BUILD_PLOT=OFF)");
-}
-#endif
 
 // A local client that owns the tables it evaluates (those of a --model
 // file), so they live exactly as long as the client.
@@ -134,16 +32,13 @@ class OwningLocalClient final : public Client {
       : tables_(std::make_unique<ModelTables>(std::move(tables))),
         local_(client::MakeLocalClient(*tables_)) {}
 
-  absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
-                          const client::FrameSink& sink) override {
-    return local_->Synthesize(request, start_frame, sink);
+  absl::Status SynthesizeClip(const client::ClipSource& source,
+                              uint32_t start_frame,
+                              const client::FrameSink& sink) override {
+    return local_->SynthesizeClip(source, start_frame, sink);
   }
   absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
     return local_->Plan(request);
-  }
-  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
-                                const client::FrameSink& sink) override {
-    return local_->SynthesizeScript(script, start_frame, sink);
   }
 
  private:
@@ -151,85 +46,84 @@ class OwningLocalClient final : public Client {
   std::unique_ptr<Client> local_;
 };
 
-// `headeye models`: one line per model the server serves, "NAME<TAB>
-// SHA256<TAB>DESCRIPTION" ("built-in" in place of the SHA-256 of the
-// built-in model, which comes from no file).
-int Models(const CliOptions& options, std::ostream& out, std::ostream& err) {
-  if (options.local) {
-    return ReportError(absl::InvalidArgumentError(
-                           "--local: models asks a server which models it "
-                           "serves; pass --target instead"),
-                       err);
-  }
-  absl::StatusOr<std::vector<client::ModelInfo>> models =
-      client::ListModels(options.remote);
-  if (!models.ok()) return ReportError(WithFlag(models.status()), err);
-  for (const client::ModelInfo& model : *models) {
-    out << model.name << "\t"
-        << (model.content_sha256.empty() ? "built-in" : model.content_sha256)
-        << "\t" << model.description << "\n";
-  }
-  out.flush();
-  return kExitOk;
-}
-
-#ifndef HEADEYE_HAVE_CALIBRATION
-int RunCalibrate(const CliOptions&, std::ostream&, std::ostream& err) {
-  return ReportError(
-      absl::UnimplementedError(
-          "calibrate: this headeye was built without the calibration "
-          "library (HEADEYE_BUILD_CALIBRATION=OFF)"),
-      err);
-}
-int RunSimulateRecordings(const CliOptions&, std::ostream&, std::ostream& err) {
-  return ReportError(
-      absl::UnimplementedError(
-          "simulate-recordings: this headeye was built without the "
-          "calibration library (HEADEYE_BUILD_CALIBRATION=OFF)"),
-      err);
-}
-#endif
-
-// `headeye health`: the server's status on `out`, kExitOk only for
-// SERVING (what a probe or a start-up script waits for).
-int Health(const CliOptions& options, const HealthChecker& check_health,
-           std::ostream& out, std::ostream& err) {
-  if (options.local) {
-    return ReportError(absl::InvalidArgumentError(
-                           "--local: health asks a server; pass --target "
-                           "instead"),
-                       err);
-  }
-  if (!check_health) {
-    return ReportError(
-        absl::UnimplementedError("health: no remote back end in this build"),
-        err);
-  }
-  absl::StatusOr<std::string> status = check_health(options.remote);
-  if (!status.ok()) return ReportError(WithFlag(status.status()), err);
-  out << *status << "\n";
-  out.flush();
-  if (*status == "SERVING") return kExitOk;
-  err << "headeye: " << options.remote.target << " is " << *status << "\n";
-  return kExitFailure;
-}
-
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<Client>> MakeClient(const CliOptions& options) {
+absl::StatusOr<ModelChoice> ResolveModel(const CliOptions& options) {
+  ModelChoice model;
   if (!options.local) {
-    RemoteOptions remote = options.remote;
-    remote.model = options.model;
-    return client::MakeRemoteClient(remote);
+    model.name =
+        options.model.empty() ? wire::kBuiltinModelName : options.model;
+    if (model.name == wire::kBuiltinModelName) {
+      model.tables = DefaultModelTables();
+    }
+    return model;
   }
-  if (options.model.empty()) return client::MakeLocalClient();
+  if (options.model.empty()) {
+    model.name = wire::kBuiltinModelName;
+    model.tables = DefaultModelTables();
+    return model;
+  }
   absl::StatusOr<LoadedModel> loaded = LoadModelFile(options.model);
   if (!loaded.ok()) {
     // A file that is missing or unreadable is bad input too (exit 2).
     return absl::InvalidArgumentError(
         absl::StrCat("--model: ", loaded.status().message()));
   }
-  return std::make_unique<OwningLocalClient>(std::move(loaded->tables));
+  model.name = options.model;
+  model.tables = std::move(loaded->tables);
+  return model;
+}
+
+absl::StatusOr<std::unique_ptr<Client>> MakeClient(const CliOptions& options,
+                                                   const ModelChoice& model) {
+  if (!options.local) {
+    RemoteOptions remote = options.remote;
+    remote.model = options.model;
+    return client::MakeRemoteClient(remote);
+  }
+  return std::make_unique<OwningLocalClient>(
+      model.tables.value_or(DefaultModelTables()));
+}
+
+absl::Status WithFlag(const absl::Status& status) {
+  const std::string field = InvalidField(status);
+  if (field.empty()) return status;
+  return absl::Status(
+      status.code(), absl::StrCat(FlagForField(field), ": ", status.message()));
+}
+
+absl::Status OutError(const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat("--out: ", status.message()));
+}
+
+absl::Status WithTlsHint(const absl::Status& status, bool tls) {
+  if (status.code() != absl::StatusCode::kUnavailable) return status;
+  const absl::string_view message = status.message();
+  // What gRPC reports for each mismatch: a TLS server closes a plaintext
+  // client's connection at its first bytes; a TLS client's handshake with
+  // a plaintext server fails on the reply, which is no TLS record.
+  const bool closed = absl::StrContains(message, "Socket closed") ||
+                      absl::StrContains(message, "Connection reset");
+  const bool handshake = absl::StrContains(message, "andshake failed") ||
+                         absl::StrContains(message, "SSL_ERROR") ||
+                         absl::StrContains(message, "wrong version number");
+  const char* hint = nullptr;
+  if (!tls && closed) {
+    hint =
+        "the server may require TLS: pass --tls-ca CA.pem (and --tls-cert "
+        "with --tls-key if it asks for a client certificate)";
+  } else if (tls && handshake) {
+    hint =
+        "the TLS handshake failed: the server may not use TLS (drop "
+        "--tls-ca, --tls-cert and --tls-key), or its certificate is not "
+        "signed by --tls-ca";
+  }
+  if (hint == nullptr) return status;
+  absl::Status hinted(status.code(), absl::StrCat(message, " (", hint, ")"));
+  status.ForEachPayload([&hinted](absl::string_view url, const absl::Cord& p) {
+    hinted.SetPayload(url, p);
+  });
+  return hinted;
 }
 
 int ReportError(const absl::Status& status, std::ostream& err) {
@@ -355,51 +249,20 @@ std::string PlanToJson(const GazePlan& plan, const std::string& model) {
 int RunCli(const CliOptions& options, const ClientFactory& make_client,
            std::ostream& out, std::ostream& err,
            const HealthChecker& check_health) {
-  if (options.command == "health") {
-    return Health(options, check_health, out, err);
+  const Command* command = FindCommand(options.command);
+  if (command == nullptr) {
+    return ReportError(absl::InvalidArgumentError(absl::StrCat(
+                           "unknown command '", options.command, "'; expected ",
+                           CommandNames(), " (see headeye --help)")),
+                       err);
   }
-  if (options.command == "models") return Models(options, out, err);
-  if (options.command == "calibrate") return RunCalibrate(options, out, err);
-  if (options.command == "simulate-recordings") {
-    return RunSimulateRecordings(options, out, err);
-  }
-  if (options.command != "synth" && options.command != "plan" &&
-      options.command != "plot" && options.command != "script") {
-    return ReportError(
-        absl::InvalidArgumentError(absl::StrCat(
-            "unknown command '", options.command,
-            "'; expected synth, script, plan, plot, health, models, "
-            "calibrate or simulate-recordings (see headeye --help)")),
-        err);
-  }
-  if (options.command == "script" ||
-      (options.command == "plot" && !options.script_path.empty())) {
-    absl::StatusOr<std::unique_ptr<Client>> client = make_client(options);
-    if (!client.ok()) return ReportError(WithFlag(client.status()), err);
-    absl::Status s = RunScript(options, **client, std::cin, out);
-    return s.ok() ? kExitOk : ReportError(s, err);
-  }
-  absl::StatusOr<GazeRequest> request = BuildRequest(options.request);
-  if (!request.ok()) return ReportError(request.status(), err);
-  absl::StatusOr<std::unique_ptr<Client>> client = make_client(options);
-  if (!client.ok()) return ReportError(WithFlag(client.status()), err);
-
-  if (options.command == "plan") {
-    absl::StatusOr<GazePlan> plan = (*client)->Plan(*request);
-    if (!plan.ok()) return ReportError(WithFlag(plan.status()), err);
-    out << PlanToJson(
-        *plan, options.model.empty() ? wire::kBuiltinModelName : options.model);
-    out.flush();
-    return kExitOk;
-  }
-  if (options.command == "plot") {
-    absl::Status s = Plot(options, *request, **client);
-    return s.ok() ? kExitOk : ReportError(s, err);
-  }
-  absl::Status s = options.blinks.value_or(false)
-                       ? SynthWithBlinks(options, *request, **client, out)
-                       : Synth(options, *request, **client, out);
-  return s.ok() ? kExitOk : ReportError(s, err);
+  CommandEnv env;
+  env.make_client = make_client;
+  env.check_health = check_health;
+  env.in = &std::cin;
+  env.out = &out;
+  env.err = &err;
+  return command->run(options, env);
 }
 
 }  // namespace headeye::cli

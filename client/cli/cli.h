@@ -2,13 +2,16 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // The `headeye` command, minus flag parsing: main() turns flags into
-// CliOptions and calls RunCli, which tests call directly.
+// CliOptions and calls RunCli, which tests call directly. RunCli looks the
+// command up in the one command table (commands.h), whose entry turns the
+// flags into that command's own options and runs it.
 
 #ifndef HEADEYE_CLIENT_CLI_CLI_H_
 #define HEADEYE_CLIENT_CLI_CLI_H_
 
 #include <cstdint>
 #include <functional>
+#include <istream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -20,6 +23,7 @@
 #include "headeye/client/remote.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
+#include "headeye/model/tables.h"
 
 namespace headeye::cli {
 
@@ -36,7 +40,7 @@ struct RequestFlags {
   std::optional<double> angle_deg;       // --angle, degrees, [-90, 90].
   std::optional<double> display_time_s;  // --display-time, seconds, (0, 60].
   std::optional<double> fps;             // --fps, Hz, (0, 1000].
-  std::string mode = "gaze_locked";      // --mode, gaze_locked | paper.
+  std::string mode = "gaze_locked";      // --mode: gaze_locked, paper, natural.
   uint32_t start_frame = 0;              // --start-frame, < N.
 };
 
@@ -60,6 +64,14 @@ absl::StatusOr<RequestFlags> ParseRequestFlags(const RequestFlagText& text);
 // Writes `status` as one stderr line the way RunCli does and returns its
 // exit code (kExitUsage for bad input, kExitFailure otherwise).
 int ReportError(const absl::Status& status, std::ostream& err);
+
+// A connection failure reworded for the user: when `status` is UNAVAILABLE
+// and its message shows a TLS mismatch (a plaintext client whose
+// connection the server closed during the handshake, or a TLS handshake
+// against a plaintext server), the message gains a hint at the flag to
+// pass or drop ("the server may require TLS: pass --tls-ca ..."). Other
+// statuses come back as they are.
+absl::Status WithTlsHint(const absl::Status& status, bool tls);
 
 struct CliOptions {
   // "synth", "script", "plan", "plot", "health", "models", "calibrate" or
@@ -115,36 +127,73 @@ struct CliOptions {
   bool progress_bar = false;
 };
 
-// The back end main() uses: the model in-process (with the tables of the
-// --model file when one is given) or the server at options.remote with
-// RemoteOptions::model = options.model. A model file that cannot be loaded
-// is INVALID_ARGUMENT "--model: FILE: FIELD: what".
-absl::StatusOr<std::unique_ptr<Client>> MakeClient(const CliOptions& options);
+// The model a command runs on, resolved from --model before anything is
+// validated against it, so a clip is checked against the tables that will
+// evaluate it (a start pose inside a custom model's wider eye range is
+// accepted with that model).
+struct ModelChoice {
+  // The tables: the --model file's with --local, the built-in ones with
+  // --local and no --model or for the server's built-in "paper"; unset for
+  // a model the server serves by another name, whose tables only the
+  // server has (it validates what depends on them).
+  std::optional<ModelTables> tables;
+  // What GazePlan.model says: the server's model name ("paper" for the
+  // built-in), or the --model file's path with --local.
+  std::string name;
+};
+
+// The model of `options`: with --local, LoadModelFile(options.model)
+// (INVALID_ARGUMENT "--model: FILE: FIELD: what" when it cannot be loaded)
+// or the built-in tables; without, the name, tables known only for the
+// built-in.
+absl::StatusOr<ModelChoice> ResolveModel(const CliOptions& options);
+
+// Builds the client a command uses, on the model already resolved. Tests
+// can substitute their own.
+using ClientFactory = std::function<absl::StatusOr<std::unique_ptr<Client>>(
+    const CliOptions& options, const ModelChoice& model)>;
+
+// The back end main() uses: the model in-process with model.tables, or the
+// server at options.remote with RemoteOptions::model = options.model.
+absl::StatusOr<std::unique_ptr<Client>> MakeClient(const CliOptions& options,
+                                                   const ModelChoice& model);
+
+// A validation error from the model or the server, reworded to lead with
+// the CLI flag for its field (FlagForField): "--angle: angle_deg must ...".
+absl::Status WithFlag(const absl::Status& status);
+
+// An error about the --out file, leading with the flag.
+absl::Status OutError(const absl::Status& status);
 
 // The CLI flag that sets a model field ("angle_deg" -> "--angle").
 std::string FlagForField(const std::string& field);
 
-// Parses --mode ("gaze_locked" or "paper", any case).
+// Parses --mode ("gaze_locked", "paper" or "natural", any case).
 absl::StatusOr<SynthesisMode> ParseMode(const std::string& text);
 
 // The validated request, or INVALID_ARGUMENT whose message starts with the
 // flag at fault ("--angle: angle_deg must be ...").
 absl::StatusOr<GazeRequest> BuildRequest(const RequestFlags& flags);
 
-// Builds the client RunCli uses (local or remote). Tests can substitute
-// their own.
-using ClientFactory = std::function<absl::StatusOr<std::unique_ptr<Client>>(
-    const CliOptions& options)>;
-
 // Answers `headeye health`: the server's grpc.health.v1 status ("SERVING",
 // "NOT_SERVING", ...) or the call's error. Tests can substitute their own.
 using HealthChecker =
     std::function<absl::StatusOr<std::string>(const RemoteOptions& remote)>;
 
-// Runs `options.command`, writing results to `out` (or options.out) and one
-// line per error to `err`. Returns a kExit* code. `health` prints the
-// status from `check_health` and exits kExitOk only for SERVING; without a
-// checker it is a usage error.
+// What a command runs with besides its options: the back ends and the
+// standard streams.
+struct CommandEnv {
+  ClientFactory make_client;
+  HealthChecker check_health;  // May be empty: health then fails.
+  std::istream* in = nullptr;  // `script -`.
+  std::ostream* out = nullptr;
+  std::ostream* err = nullptr;
+};
+
+// Runs `options.command` (FindCommand in commands.h), writing results to
+// `out` (or options.out) and one line per error to `err`. Returns a kExit*
+// code: an unknown command is kExitUsage. `health` prints the status from
+// `check_health` and exits kExitOk only for SERVING.
 int RunCli(const CliOptions& options, const ClientFactory& make_client,
            std::ostream& out, std::ostream& err,
            const HealthChecker& check_health = nullptr);

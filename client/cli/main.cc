@@ -1,19 +1,24 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// headeye: synthesize head and eye animation for one gaze shift, in-process
-// (--local) or from a headeye-server.
+// headeye: head and eye animation for a gaze shift or a gaze script, in
+// any of the three modes (gaze_locked, paper, natural), in-process
+// (--local) or from a headeye-server; plots, plans, the server's health
+// and models, and calibration. This file parses the flags into CliOptions
+// and calls RunCli; the commands live in the table of commands.h.
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "absl/flags/commandlineflag.h"
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
@@ -22,8 +27,10 @@
 #include "absl/strings/str_replace.h"
 #include "absl/time/time.h"
 #include "client/cli/cli.h"
+#include "client/cli/commands.h"
 #include "common/flag_help.h"
 #include "common/flag_names.h"
+#include "grpc/support/log.h"
 #include "headeye/client/client.h"
 #include "headeye/client/health.h"
 #include "headeye/client/remote.h"
@@ -273,80 +280,142 @@ const TuningFlag kTuningFlags[] = {
     {"marker_resolution_m", &FLAGS_marker_resolution_m},
 };
 
-constexpr char kUsage[] =
-    "headeye COMMAND [flags]\n"
-    "\n"
-    "Commands:\n"
-    "  synth  --local --angle DEG --display-time S --fps HZ [--mode M]\n"
-    "         [--format csv|jsonl|gltf|glb|bvh] [--out FILE]\n"
-    "         write the clip's frames (glb needs --out)\n"
-    "  script FILE.json|- [--local] [--blinks] [--seed N]\n"
-    "         [--format csv|jsonl|gltf|glb|bvh] [--out FILE]\n"
-    "         write a gaze script's frames (proto3 JSON of\n"
-    "         headeye.v1.GazeScript: targets with onset_s, yaw_deg,\n"
-    "         pitch_deg, display_time_s; start pose; fps; mode; blinks;\n"
-    "         seed); see examples/scripts/\n"
-    "  plan   --local --angle DEG --display-time S --fps HZ [--mode M]\n"
-    "         print the plan (timeline, parameters, frame count) as JSON\n"
-    "  plot   --local --angle DEG --display-time S --fps HZ [--mode M]\n"
-    "         [--compare-modes] [--velocity] --out FILE.svg|FILE.png\n"
-    "         draw head, eye and gaze yaw against time with the phases\n"
-    "  plot   --script FILE.json [--velocity] --out FILE.svg|FILE.png\n"
-    "         draw a gaze script with its targets and eyelids\n"
-    "  health [--target HOST:PORT]   print the server's grpc.health.v1 "
-    "status;\n"
-    "         exit 0 only when it is SERVING\n"
-    "  models [--target HOST:PORT]   list the server's models: name, "
-    "SHA-256\n"
-    "         of the model file ('built-in' for paper), description\n"
-    "  calibrate --recordings DIR --out MODEL.json [--report DIR] [--name N]\n"
-    "         [--description D] [analysis options]   fit a model to "
-    "recordings\n"
-    "  simulate-recordings --model paper|FILE --out DIR [--seed N]\n"
-    "         [--subjects N] [--sets N] [--noise] [simulator options]\n"
-    "\n"
-    "--model selects the model: a model file with --local, a name the\n"
-    "server serves otherwise (docs/calibration.md)."
-    "\n"
-    "Without --local, commands call the headeye-server at --target (default\n"
-    "127.0.0.1:50051). Each attempt waits for the server to be reachable\n"
-    "and ends within --deadline (30s); an attempt that fails with\n"
-    "UNAVAILABLE is retried and a broken stream resumes at the next frame\n"
-    "(--max-retries, 5; --initial-backoff, 100ms). health does not wait.\n"
-    "\n"
-    "Exit status: 0 success, 1 the call or the output failed, 2 bad flags\n"
-    "or input (one line on stderr names the flag and its range).";
+// The usage text: the synopsis, the commands from the table, then what
+// every command shares.
+std::string Usage() {
+  return absl::StrCat(
+      "headeye COMMAND [flags]\n\n", headeye::cli::CommandsHelp(),
+      "\n"
+      "--mode is gaze_locked (default), paper or natural; a script keeps its\n"
+      "own mode unless --mode is given.\n"
+      "--model selects the model: a model file with --local, a name the\n"
+      "server serves otherwise (docs/calibration.md); a clip is validated\n"
+      "against that model.\n"
+      "\n"
+      "Without --local, commands call the headeye-server at --target "
+      "(default\n"
+      "127.0.0.1:50051); --tls-ca for a TLS server. Each attempt waits for "
+      "the\n"
+      "server to be reachable and has its own --deadline (30s); a stream cut\n"
+      "by it, or one that fails with UNAVAILABLE, resumes at the next frame\n"
+      "(--max-retries, 5; --initial-backoff, 100ms). health does not wait.\n"
+      "\n"
+      "Exit status: 0 success, 1 the call or the output failed, 2 bad flags\n"
+      "or input (one line on stderr names the flag and its range).");
+}
+
+// gRPC's own log lines (handshake failures, connection errors) would
+// repeat, in its format, what the one error line says. They are dropped
+// unless GRPC_VERBOSITY or GRPC_TRACE asks for them (debugging).
+void DropGrpcLog(gpr_log_func_args*) {}
+
+struct ParsedArgs {
+  std::vector<std::string> positional;
+  std::set<std::string> given;  // Flag names (underscores) on the line.
+};
+
+// Parses argv into the absl flags; an unknown flag, a value that does not
+// parse or a missing value is one stderr line and nullopt (exit 2). Flags
+// are --name=value, --name value (not for bools), --name and --noname for
+// bools; "--" ends them.
+std::optional<ParsedArgs> ParseFlags(const std::vector<std::string>& args) {
+  ParsedArgs parsed;
+  std::vector<std::string>& positional = parsed.positional;
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--") {
+      positional.insert(positional.end(), args.begin() + i + 1, args.end());
+      break;
+    }
+    if (arg.size() < 2 || arg[0] != '-') {
+      positional.push_back(arg);
+      continue;
+    }
+    const size_t dashes = arg[1] == '-' ? 2 : 1;
+    const size_t equals = arg.find('=');
+    std::string name =
+        arg.substr(dashes, equals == std::string::npos ? std::string::npos
+                                                       : equals - dashes);
+    const std::string shown = absl::StrReplaceAll(name, {{"_", "-"}});
+    absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
+    std::optional<std::string> value;
+    if (equals != std::string::npos) value = arg.substr(equals + 1);
+    if (flag == nullptr && absl::StartsWith(name, "no") && !value) {
+      flag = absl::FindCommandLineFlag(name.substr(2));
+      if (flag != nullptr && flag->IsOfType<bool>()) {
+        value = "false";
+      } else {
+        flag = nullptr;
+      }
+    }
+    if (flag == nullptr || flag->IsRetired()) {
+      std::cerr << "headeye: --" << shown
+                << ": unknown flag; see headeye --help\n";
+      return std::nullopt;
+    }
+    if (!value.has_value()) {
+      if (flag->IsOfType<bool>()) {
+        value = "true";
+      } else if (i + 1 < args.size()) {
+        value = args[++i];
+      } else {
+        std::cerr << "headeye: --" << shown << ": needs a value\n";
+        return std::nullopt;
+      }
+    }
+    std::string error;
+    if (!flag->ParseFrom(*value, &error)) {
+      std::cerr << "headeye: --" << shown << ": " << error << "\n";
+      return std::nullopt;
+    }
+    parsed.given.insert(std::string(flag->Name()));
+  }
+  return parsed;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(kUsage);
+  if (std::getenv("GRPC_VERBOSITY") == nullptr &&
+      std::getenv("GRPC_TRACE") == nullptr) {
+    gpr_set_log_function(&DropGrpcLog);
+  }
+  const std::string usage = Usage();
+  absl::SetProgramUsageMessage(usage);
   // The CLI documents its flags with dashes (--display-time); absl spells
   // them with underscores.
   if (headeye::WantsHelp(argc, argv)) {
-    headeye::PrintHelp(kUsage, "client/cli/main.cc", std::cout);
+    headeye::PrintHelp(usage.c_str(), "client/cli/main.cc", std::cout);
     return headeye::cli::kExitOk;
   }
-  std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
-  std::vector<char*> arg_pointers;
-  for (std::string& arg : args) arg_pointers.push_back(arg.data());
-  std::vector<char*> positional = absl::ParseCommandLine(
-      static_cast<int>(arg_pointers.size()), arg_pointers.data());
-  const bool script_command =
-      positional.size() >= 2 && std::string(positional[1]) == "script";
-  if (positional.size() != (script_command ? 3u : 2u)) {
-    std::cerr << (script_command
-                      ? "headeye: script takes one file (FILE.json, or - for "
-                        "standard input); see headeye --help\n"
-                      : "headeye: expected one command (synth, script, plan, "
-                        "plot, health, models, calibrate or "
-                        "simulate-recordings); see headeye --help\n");
+  const std::vector<std::string> args = headeye::NormalizeFlagNames(argc, argv);
+  const std::optional<ParsedArgs> parsed = ParseFlags(args);
+  if (!parsed.has_value()) return headeye::cli::kExitUsage;
+  const std::vector<std::string>* positional = &parsed->positional;
+  const headeye::cli::Command* command =
+      positional->empty() ? nullptr
+                          : headeye::cli::FindCommand(positional->front());
+  if (command == nullptr) {
+    std::cerr << "headeye: "
+              << (positional->empty() ? std::string("expected a command")
+                                      : absl::StrCat("unknown command '",
+                                                     positional->front(), "'"))
+              << " (" << headeye::cli::CommandNames()
+              << "); see headeye --help\n";
+    return headeye::cli::kExitUsage;
+  }
+  if (positional->size() != static_cast<size_t>(command->positional) + 1) {
+    std::cerr << "headeye: " << command->name << " "
+              << (command->positional == 0
+                      ? "takes no arguments besides its flags"
+                      : "takes one file (FILE.json, or - for standard input)")
+              << "; see headeye --help\n";
     return headeye::cli::kExitUsage;
   }
   headeye::cli::CliOptions options;
-  options.command = positional[1];
+  options.command = command->name;
   options.script_path =
-      script_command ? std::string(positional[2]) : absl::GetFlag(FLAGS_script);
+      command->positional == 1 ? (*positional)[1] : absl::GetFlag(FLAGS_script);
   if (absl::GetFlag(FLAGS_blinks)) options.blinks = true;
   if (const std::optional<std::string> seed = absl::GetFlag(FLAGS_seed)) {
     uint64_t value = 0;
@@ -360,15 +429,8 @@ int main(int argc, char** argv) {
     }
     options.seed = value;
   }
-  // Whether --mode was typed (a script keeps its own mode otherwise); absl
-  // offers no public way to ask, so the normalized arguments are looked at.
-  for (const std::string& arg : args) {
-    if (arg == "--") break;
-    if (arg == "--mode" || arg == "-mode" || absl::StartsWith(arg, "--mode=") ||
-        absl::StartsWith(arg, "-mode=")) {
-      options.mode_given = true;
-    }
-  }
+  // Whether --mode was typed (a script keeps its own mode otherwise).
+  options.mode_given = parsed->given.count("mode") > 0;
   options.start_frame_given = absl::GetFlag(FLAGS_start_frame).has_value();
   headeye::cli::RequestFlagText request_text;
   request_text.angle = absl::GetFlag(FLAGS_angle);
@@ -413,8 +475,9 @@ int main(int argc, char** argv) {
     options.tuning["boundary-before-run"] = "true";
   }
 
-  auto make_client = [](const headeye::cli::CliOptions& o) {
-    return headeye::cli::MakeClient(o);
+  auto make_client = [](const headeye::cli::CliOptions& o,
+                        const headeye::cli::ModelChoice& model) {
+    return headeye::cli::MakeClient(o, model);
   };
   auto check_health = [](const headeye::client::RemoteOptions& remote) {
     return headeye::client::CheckHealth(remote);

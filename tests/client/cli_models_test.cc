@@ -155,5 +155,39 @@ TEST_F(CliModelsTest, BadLocalModelFileNamesTheFlagAndTheField) {
   EXPECT_THAT(missing.stderr_text, HasSubstr("none.json"));
 }
 
+// --model is resolved before the script is validated, and the script is
+// validated against it: an eye 60 degrees to the side is outside the
+// paper's 50-degree range but inside a model's 70-degree one.
+TEST(CliModelValidationTest, AStartPoseIsCheckedAgainstTheChosenModel) {
+  TempDir dir;
+  ModelTables wide = DefaultModelTables();
+  wide.oculomotor_range_deg = 70.0;
+  const std::string model = dir.File("wide.json");
+  ASSERT_TRUE(
+      SaveModelFile(model, ModelTablesToFile(wide, "wide", "wide eyes")).ok());
+  const std::string script = dir.File("script.json");
+  ASSERT_TRUE(WriteFile(script, R"({"fps": 30,
+      "start": {"eye_yaw_deg": 60},
+      "targets": [{"onset_s": 0.5, "yaw_deg": 10}]})"));
+
+  const SubprocessResult paper = RunHeadeye({"script", script, "--local"});
+  EXPECT_EQ(paper.exit_code, 2) << paper.Describe();
+  EXPECT_THAT(paper.stderr_text, HasSubstr("start.eye_yaw_deg"));
+
+  const SubprocessResult custom =
+      RunHeadeye({"script", script, "--local", "--model=" + model});
+  ASSERT_TRUE(custom.ok()) << custom.Describe();
+  const std::vector<std::string> lines = SplitLines(custom.stdout_text);
+  ASSERT_GT(lines.size(), 2u);
+  // Frame 0 holds the start pose: the eye at 60 degrees.
+  EXPECT_THAT(lines[1], StartsWith("0,0,0,60,60,"));
+
+  // A missing model file is reported before the script is read.
+  const SubprocessResult missing = RunHeadeye(
+      {"script", dir.File("none.json"), "--local", "--model=" + model + "x"});
+  EXPECT_EQ(missing.exit_code, 2) << missing.Describe();
+  EXPECT_THAT(missing.stderr_text, StartsWith("headeye: --model: "));
+}
+
 }  // namespace
 }  // namespace headeye::testing

@@ -20,6 +20,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "tests/server/server_test_util.h"
+#include "tests/support/certificates.h"
 
 namespace headeye::testing {
 namespace {
@@ -181,9 +182,10 @@ TEST_F(CliRemoteTest, UnreachableServerIsOneUnavailableLine) {
 }
 
 TEST_F(CliRemoteTest, EveryCallHasTheDeadlineFlag) {
-  // 60001 frames cannot arrive within a millisecond.
+  // An attempt that delivers no frame within its deadline ends the call
+  // (one that delivers some resumes: CliDeadlineTest).
   const SubprocessResult late =
-      RunCli(With(Remote("synth"), {"--deadline", "1ms", "--angle", "55",
+      RunCli(With(Remote("synth"), {"--deadline", "1us", "--angle", "55",
                                     "--display-time", "60", "--fps", "1000"}));
   EXPECT_EQ(late.exit_code, 1) << late.Describe();
   ASSERT_EQ(SplitLines(late.stderr_text).size(), 1u) << late.stderr_text;
@@ -296,6 +298,109 @@ TEST(CliResumeTest, ResumesAfterTheServerIsKilledAndRestarted) {
   const long resumed_at = std::stol(match[1]);
   EXPECT_GT(resumed_at, 1000);  // After what was read before the kill.
   EXPECT_LT(resumed_at, 60001);
+}
+
+// A plaintext CLI against a TLS server, and a TLS CLI against a plaintext
+// one: one line each (gRPC's own log lines are not printed), pointing at
+// the flag to pass or drop.
+TEST(CliTlsTest, AMismatchIsOneLineWithAHint) {
+  TestCertificates certs;
+  ASSERT_TRUE(certs.ok());
+  ServerProcess tls;
+  ASSERT_TRUE(tls.Start({"--tls_cert=" + certs.Path("server.pem"),
+                         "--tls_key=" + certs.Path("server.key")}));
+  ServerProcess plain;
+  ASSERT_TRUE(plain.Start());
+  const std::vector<std::string> request = {"--angle=30", "--display-time=1",
+                                            "--fps=30", "--deadline=2s",
+                                            "--max-retries=0"};
+  struct Case {
+    std::vector<std::string> args;
+    const char* hint;
+  };
+  for (const Case& c : {
+           Case{{"synth", "--target=" + tls.target()},
+                "the server may require TLS: pass --tls-ca"},
+           Case{{"models", "--target=" + tls.target()},
+                "the server may require TLS: pass --tls-ca"},
+           Case{{"synth", "--target=" + plain.target(),
+                 "--tls-ca=" + certs.Path("ca.pem")},
+                "the server may not use TLS (drop --tls-ca"},
+       }) {
+    const SubprocessResult run = RunCli(With(c.args, request));
+    EXPECT_EQ(run.exit_code, 1) << run.Describe();
+    const std::vector<std::string> lines = SplitLines(run.stderr_text);
+    ASSERT_EQ(lines.size(), 1u) << run.stderr_text;
+    EXPECT_THAT(lines[0],
+                StartsWith("headeye: UNAVAILABLE: could not connect"));
+    EXPECT_THAT(lines[0], HasSubstr(c.hint));
+    EXPECT_EQ(run.stdout_text, "");
+  }
+  // The right flags work, so the hints above are about the mismatch alone.
+  const SubprocessResult ok = RunCli(With(
+      {"synth", "--target=" + tls.target(), "--tls-ca=" + certs.Path("ca.pem")},
+      request));
+  EXPECT_TRUE(ok.ok()) << ok.Describe();
+}
+
+// --deadline is per attempt: a consumer that reads slowly holds the stream
+// back (flow control) past the deadline again and again, and every cut
+// resumes at the next frame, so it still gets the whole clip, exit 0.
+TEST(CliDeadlineTest, ASlowConsumerGetsEveryFrameAcrossDeadlineCuts) {
+  ServerProcess server;
+  ASSERT_TRUE(server.Start({"--log-level=debug"}));
+  TempDir dir;
+  const std::string fifo = dir.File("frames.fifo");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::vector<std::string> request = {
+      "--angle", "55", "--display-time", "60", "--fps", "1000"};
+  Subprocess cli;
+  SubprocessOptions options;
+  options.env["HEADEYE_FIFO"] = fifo;
+  std::vector<std::string> argv = {
+      "/bin/sh",        "-c",         "exec \"$0\" \"$@\" > \"$HEADEYE_FIFO\"",
+      HEADEYE_CLI_PATH, "synth",      "--target",
+      server.target(),  "--deadline", "500ms",
+      "--max-retries",  "0"};
+  argv.insert(argv.end(), request.begin(), request.end());
+  ASSERT_TRUE(cli.Start(argv, options)) << cli.spawn_error();
+  std::atomic<bool> opened{false};
+  std::thread watchdog([&] {
+    for (int i = 0; i < 2000 && !opened; ++i) {
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    if (!opened) close(open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
+  });
+  const int fd = open(fifo.c_str(), O_RDONLY);
+  opened = true;
+  watchdog.join();
+  ASSERT_GE(fd, 0);
+  // 16 KB every 10 ms: the 3.5 MB clip takes over 2 s to read, four
+  // deadlines and more.
+  std::string output;
+  char buffer[16384];
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const ssize_t got = read(fd, buffer, sizeof buffer);
+    if (got <= 0) break;
+    output.append(buffer, static_cast<size_t>(got));
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  close(fd);
+  const auto took = std::chrono::steady_clock::now() - start;
+  const SubprocessResult result = cli.Wait(std::chrono::seconds(60));
+  EXPECT_TRUE(result.ok()) << result.Describe();
+  EXPECT_GT(took, milliseconds(1000));
+
+  const SubprocessResult local = RunCli(With({"synth", "--local"}, request));
+  ASSERT_TRUE(local.ok());
+  EXPECT_EQ(SplitLines(output).size(), 60002u);
+  EXPECT_TRUE(output == local.stdout_text)
+      << FirstDifference(output, local.stdout_text);
+  // The stream was cut and resumed: the server finished a call that
+  // started past frame 0.
+  static const std::regex kResumed(R"(start_frame=([1-9]\d*)\): OK)");
+  EXPECT_TRUE(std::regex_search(server.Log(), kResumed)) << server.Log();
 }
 
 }  // namespace

@@ -126,10 +126,13 @@ TEST(CliScriptBadInputTest, MalformedJsonAndMissingFilesAreReported) {
   ASSERT_TRUE(testing::WriteFile(path, R"({"fps": 60, "targets": [)"));
   SubprocessResult r = RunHeadeye({"script", path, "--local"});
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
-  EXPECT_THAT(r.stderr_text, HasSubstr("not a headeye.v1.GazeScript"));
+  EXPECT_THAT(r.stderr_text,
+              HasSubstr("script: 1:25: targets[0]: expected a value, got the "
+                        "end of the text"));
   ASSERT_TRUE(testing::WriteFile(path, R"({"fps": 60, "targetz": []})"));
   r = RunHeadeye({"script", path, "--local"});
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_THAT(r.stderr_text, HasSubstr("not a headeye.v1.GazeScript"));
   EXPECT_THAT(r.stderr_text, HasSubstr("targetz"));
   r = RunHeadeye({"script", dir.File("none.json"), "--local"});
   EXPECT_EQ(r.exit_code, 1) << r.Describe();
@@ -141,6 +144,37 @@ TEST(CliScriptBadInputTest, MalformedJsonAndMissingFilesAreReported) {
                   "--fps=30", "--seed=x"});
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
   EXPECT_THAT(r.stderr_text, HasSubstr("--seed"));
+}
+
+// What protobuf's JSON parser would take silently, the CLI refuses with the
+// place and the path (proto/strict_json.h), before anything is written.
+TEST(CliScriptBadInputTest, TextThatSaysAFieldTwiceIsRefused) {
+  testing::TempDir dir;
+  const std::string path = dir.File("twice.json");
+  struct Case {
+    const char* json;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{R"({"fps":30,"fps":60,"targets":[{"yaw_deg":1}]})",
+                "script: 1:11: fps: the key \"fps\" is given twice"},
+           Case{"{\"fps\": 30, \"targets\": [\n {\"yaw_deg\": 1},\n"
+                " {\"onset_s\": 1},\n {\"onset_s\": 2, \"yawDeg\": 30, "
+                "\"yaw_deg\": -30}]}",
+                "script: 4:31: targets[2].yaw_deg: the field is given twice"},
+           Case{R"({"fps": 30, "targets": [{"yaw_deg": 1},]})",
+                "script: 1:40: targets: trailing comma"},
+           Case{R"({'fps': 30})",
+                "script: 1:2: (top level): expected a "
+                "double-quoted key, got a single quote"},
+       }) {
+    ASSERT_TRUE(testing::WriteFile(path, c.json));
+    const SubprocessResult r = RunHeadeye({"script", path, "--local"});
+    EXPECT_EQ(r.exit_code, 2) << r.Describe();
+    ASSERT_EQ(SplitLines(r.stderr_text).size(), 1u) << r.stderr_text;
+    EXPECT_THAT(r.stderr_text, HasSubstr(c.message)) << c.json;
+    EXPECT_EQ(r.stdout_text, "");
+  }
 }
 
 // --- values ---------------------------------------------------------------

@@ -461,6 +461,39 @@ TEST(CliBadInputTest, NoOrUnknownCommand) {
   }
 }
 
+// Bad flags exit 2 as --help promises, with one line naming the flag: an
+// unknown name, a value absl cannot parse, a flag without its value.
+TEST(CliBadInputTest, UnknownOrUnparsableFlagsExitTwo) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* line;
+  };
+  for (const Case& c : {
+           Case{{"--angel=30"}, "headeye: --angel: unknown flag"},
+           Case{{"--angel", "30"}, "headeye: --angel: unknown flag"},
+           Case{{"--nolocall"}, "headeye: --nolocall: unknown flag"},
+           Case{{"--max-retries=many"}, "headeye: --max-retries: "},
+           Case{{"--deadline=soon"}, "headeye: --deadline: "},
+           Case{{"--local=maybe"}, "headeye: --local: "},
+           Case{{"--out"}, "headeye: --out: needs a value"},
+       }) {
+    std::vector<std::string> args = {"synth", "--local", "--angle=1",
+                                     "--display-time=1", "--fps=30"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const SubprocessResult run = RunHeadeye(args);
+    EXPECT_EQ(run.exit_code, 2) << run.Describe();
+    const std::vector<std::string> lines = SplitLines(run.stderr_text);
+    ASSERT_EQ(lines.size(), 1u) << run.stderr_text;
+    EXPECT_THAT(lines[0], ::testing::StartsWith(c.line));
+    EXPECT_EQ(run.stdout_text, "");
+  }
+  // The usual spellings still parse: --nolocal, --flag value, -flag.
+  const SubprocessResult run =
+      RunHeadeye({"synth", "--nolocal", "--local", "-angle", "-30",
+                  "--display-time", "1", "--fps=30"});
+  EXPECT_TRUE(run.ok()) << run.Describe();
+}
+
 // --- --help
 // -------------------------------------------------------------------
 

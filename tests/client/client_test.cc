@@ -22,6 +22,7 @@
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "headeye/client/remote.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
@@ -186,6 +187,73 @@ Calls CallEverything(const client::RemoteOptions& options,
   for (std::thread& t : threads) t.join();
   if (frames_out != nullptr) *frames_out = synth_frames + script_frames;
   return calls;
+}
+
+// A Client may be shared by threads (client.h): 8 threads on one client,
+// each streaming shifts and scripts of its own, get exactly the frames
+// each gets alone, local and remote.
+TEST(ClientThreadSafetyTest, EightThreadsShareOneClient) {
+  std::unique_ptr<server::HeadEyeServer> server = StartServer();
+  ASSERT_NE(server, nullptr);
+  client::RemoteOptions options;
+  options.target = "127.0.0.1:" + std::to_string(server->port());
+  absl::StatusOr<std::unique_ptr<client::Client>> remote =
+      client::MakeRemoteClient(options);
+  ASSERT_TRUE(remote.ok());
+  std::unique_ptr<client::Client> local = client::MakeLocalClient();
+  constexpr int kThreads = 8;
+  // Thread k's clip: a shift of its own angle, or (odd k) a script.
+  auto source = [](int k) -> client::ClipSource {
+    GazeRequest request = SmallRequest();
+    request.angle_deg = 10.0 + 5.0 * k;
+    if (k % 2 == 0) return request;
+    GazeScript script = SmallScript();
+    script.targets.front().yaw_deg = -request.angle_deg;
+    return script;
+  };
+  auto frames_of = [&](client::Client& c, int k, std::vector<Frame>* out) {
+    return c.SynthesizeClip(source(k), 0, [out](const Frame& f) {
+      out->push_back(f);
+      return absl::OkStatus();
+    });
+  };
+  std::vector<std::vector<Frame>> alone(kThreads);
+  for (int k = 0; k < kThreads; ++k) {
+    ASSERT_TRUE(frames_of(*local, k, &alone[k]).ok());
+    ASSERT_GT(alone[k].size(), 10u);
+  }
+  for (client::Client* shared : {local.get(), remote->get()}) {
+    std::vector<std::vector<Frame>> got(kThreads);
+    std::vector<absl::Status> status(kThreads);
+    std::vector<std::thread> threads;
+    for (int k = 0; k < kThreads; ++k) {
+      threads.emplace_back([&, k] {
+        // Several clips per thread, so the calls overlap.
+        for (int round = 0; round < 5 && status[k].ok(); ++round) {
+          got[k].clear();
+          status[k] = frames_of(*shared, k, &got[k]);
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (int k = 0; k < kThreads; ++k) {
+      ASSERT_TRUE(status[k].ok()) << k << ": " << status[k];
+      ASSERT_EQ(got[k].size(), alone[k].size()) << k;
+      for (size_t i = 0; i < got[k].size(); ++i) {
+        ASSERT_TRUE(testing::FramesNear(got[k][i], alone[k][i], 0.0))
+            << k << " " << i;
+      }
+    }
+  }
+}
+
+// The channels the writers are told are the clip's own.
+TEST(ClientChannelsTest, AreThoseOfTheClip) {
+  absl::StatusOr<Clip> shift = Clip::MakeShift(SmallRequest());
+  absl::StatusOr<Clip> script = Clip::Make(SmallScript());
+  ASSERT_TRUE(shift.ok() && script.ok());
+  EXPECT_EQ(client::ChannelsOf(SmallRequest()), shift->channels());
+  EXPECT_EQ(client::ChannelsOf(SmallScript()), script->channels());
 }
 
 TEST(RemoteClientTest, FirstAttemptWaitsForAServerThatComesUpLate) {

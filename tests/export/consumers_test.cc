@@ -199,7 +199,7 @@ TEST(ScriptConsumersTest, ValidatorAndThreeReadYawPitchAndLids) {
   exporter::ClipInfo info;
   info.fps = ExportScript().fps;
   info.mode = ExportScript().mode;
-  info.script_channels = true;
+  info.channels = {.pitch = true, .eyelid = true, .target = true};
   std::vector<std::string> files;
   for (const char* format : {"gltf", "glb", "bvh"}) {
     const std::string file = scratch.File(std::string("script.") + format);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/cli/cli.h"
 #include "gmock/gmock.h"
@@ -26,6 +27,7 @@
 #include "headeye/export/frame_writer.h"
 #include "headeye/export/gltf_writer.h"
 #include "headeye/export/rig.h"
+#include "headeye/model/clip.h"
 #include "nlohmann/json.hpp"
 #include "tests/support/export_cases.h"
 #include "tests/support/tolerance.h"
@@ -306,7 +308,7 @@ exporter::ClipInfo ScriptInfo() {
   exporter::ClipInfo info;
   info.fps = ExportScript().fps;
   info.mode = ExportScript().mode;
-  info.script_channels = true;
+  info.channels = {.pitch = true, .eyelid = true, .target = true};
   return info;
 }
 
@@ -387,6 +389,52 @@ TEST(ScriptClipTest, SingleShiftTextIsUnchangedByTheScriptChannels) {
             "{\"index\":0,\"time_s\":0,\"head_yaw_deg\":0,\"eye_yaw_deg\":0,"
             "\"gaze_yaw_deg\":0,\"eye_phase\":\"LATENCY\",\"head_phase\":"
             "\"LATENCY\"}\n");
+}
+
+// Each channel of a clip's set adds its own columns and nothing else, in
+// the order of the full set; the clips' own sets are the two the CLI uses.
+TEST(ScriptClipTest, EachChannelAddsItsOwnColumns) {
+  const absl::StatusOr<Clip> shift = Clip::MakeShift(kPaper.Request());
+  const absl::StatusOr<Clip> script = Clip::Make(ExportScript());
+  ASSERT_TRUE(shift.ok() && script.ok());
+  EXPECT_EQ(shift->channels(), ChannelSet{});
+  EXPECT_EQ(script->channels(),
+            (ChannelSet{.pitch = true, .eyelid = true, .target = true}));
+  EXPECT_EQ(
+      exporter::CsvHeader(script->channels()),
+      absl::StrCat(exporter::kCsvHeader, ",", exporter::kCsvScriptColumns));
+
+  const Frame frame = ScriptFrames()[ScriptFrames().size() / 2];
+  struct Case {
+    ChannelSet channels;
+    const char* columns;  // After the seven.
+    size_t fields;
+  };
+  for (const Case& c : {Case{{.pitch = true},
+                             ",head_pitch_deg,eye_pitch_deg,gaze_pitch_deg",
+                             10},
+                        Case{{.eyelid = true}, ",eyelid_closure", 8},
+                        Case{{.target = true}, ",target_index", 8}}) {
+    exporter::ClipInfo info = ScriptInfo();
+    info.channels = c.channels;
+    info.first_frame = frame.index;
+    for (const std::string format : {"csv", "jsonl"}) {
+      std::ostringstream out;
+      auto writer = *exporter::MakeFrameWriter(format, &out);
+      ASSERT_TRUE(writer->Begin(info).ok());
+      ASSERT_TRUE(writer->Write(frame).ok());
+      ASSERT_TRUE(writer->Finish().ok());
+      const std::vector<std::string> lines = absl::StrSplit(out.str(), '\n');
+      if (format == "csv") {
+        EXPECT_EQ(lines[0], absl::StrCat(exporter::kCsvHeader, c.columns));
+        EXPECT_EQ(
+            std::vector<std::string>(absl::StrSplit(lines[1], ',')).size(),
+            c.fields);
+      } else {
+        EXPECT_EQ(nlohmann::json::parse(lines[0]).size(), c.fields);
+      }
+    }
+  }
 }
 
 // Yaw and pitch of D(y, p) from its quaternion, through the forward
@@ -556,29 +604,25 @@ class CountingBackend : public client::Client {
  public:
   explicit CountingBackend(int* calls, absl::Status fail_with = {})
       : inner_(client::MakeLocalClient()), calls_(calls), fail_(fail_with) {}
-  absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
-                          const client::FrameSink& sink) override {
+  absl::Status SynthesizeClip(const client::ClipSource& source,
+                              uint32_t start_frame,
+                              const client::FrameSink& sink) override {
     ++*calls_;
     if (!fail_.ok()) {
       // Deliver a few frames, then break, like a dropped stream.
       int sent = 0;
-      absl::Status s = inner_->Synthesize(request, start_frame,
-                                          [&](const Frame& f) -> absl::Status {
-                                            if (sent++ == 3) return fail_;
-                                            return sink(f);
-                                          });
+      absl::Status s = inner_->SynthesizeClip(
+          source, start_frame, [&](const Frame& f) -> absl::Status {
+            if (sent++ == 3) return fail_;
+            return sink(f);
+          });
       return s;
     }
-    return inner_->Synthesize(request, start_frame, sink);
+    return inner_->SynthesizeClip(source, start_frame, sink);
   }
   absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
     ++*calls_;
     return inner_->Plan(request);
-  }
-  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
-                                const client::FrameSink& sink) override {
-    ++*calls_;
-    return inner_->SynthesizeScript(script, start_frame, sink);
   }
 
  private:
@@ -602,7 +646,7 @@ cli::CliOptions SynthOptions(const std::string& format,
 
 TEST(ExportCliTest, GlbNeedsOutAndTextFormatsGoToStdout) {
   int calls = 0;
-  auto factory = [&](const cli::CliOptions&)
+  auto factory = [&](const cli::CliOptions&, const cli::ModelChoice&)
       -> absl::StatusOr<std::unique_ptr<client::Client>> {
     return std::make_unique<CountingBackend>(&calls);
   };
@@ -628,7 +672,7 @@ TEST(ExportCliTest, WritesGlbToOutAndLeavesNothingWhenTheStreamBreaks) {
   TempDir dir;
   ASSERT_TRUE(dir.ok());
   int calls = 0;
-  auto good = [&](const cli::CliOptions&)
+  auto good = [&](const cli::CliOptions&, const cli::ModelChoice&)
       -> absl::StatusOr<std::unique_ptr<client::Client>> {
     return std::make_unique<CountingBackend>(&calls);
   };
@@ -640,7 +684,7 @@ TEST(ExportCliTest, WritesGlbToOutAndLeavesNothingWhenTheStreamBreaks) {
   EXPECT_EQ(ReadFile(path).substr(0, 4), "glTF");
   EXPECT_EQ(out.str(), "");
 
-  auto broken = [&](const cli::CliOptions&)
+  auto broken = [&](const cli::CliOptions&, const cli::ModelChoice&)
       -> absl::StatusOr<std::unique_ptr<client::Client>> {
     return std::make_unique<CountingBackend>(
         &calls, absl::UnavailableError("connection reset"));

@@ -623,24 +623,21 @@ TEST_F(PlotCliTest, BadOutIsAUsageErrorAndLeavesNoFile) {
 // the back end's status and leaves no image.
 class BreakingBackend : public client::Client {
  public:
-  absl::Status Synthesize(const GazeRequest& request, uint32_t start_frame,
-                          const client::FrameSink& sink) override {
+  absl::Status SynthesizeClip(const client::ClipSource& source,
+                              uint32_t start_frame,
+                              const client::FrameSink& sink) override {
     int sent = 0;
-    return local_->Synthesize(request, start_frame,
-                              [&](const Frame& f) -> absl::Status {
-                                if (sent++ == 5) {
-                                  return absl::UnavailableError("server gone");
-                                }
-                                return sink(f);
-                              });
+    return local_->SynthesizeClip(
+        source, start_frame, [&](const Frame& f) -> absl::Status {
+          if (sent++ == 5) {
+            return absl::UnavailableError("server gone");
+          }
+          return sink(f);
+        });
   }
   absl::StatusOr<GazePlan> Plan(const GazeRequest& request) override {
     ++plans;
     return local_->Plan(request);
-  }
-  absl::Status SynthesizeScript(const GazeScript& script, uint32_t start_frame,
-                                const client::FrameSink& sink) override {
-    return local_->SynthesizeScript(script, start_frame, sink);
   }
   int plans = 0;
 
@@ -657,7 +654,7 @@ TEST(PlotBackendTest, ABrokenStreamFailsAndLeavesNoImage) {
   o.request.display_time_s = 1.0;
   o.request.fps = 60;
   o.out = dir.File("plot.png");
-  auto factory = [](const cli::CliOptions&)
+  auto factory = [](const cli::CliOptions&, const cli::ModelChoice&)
       -> absl::StatusOr<std::unique_ptr<client::Client>> {
     return std::make_unique<BreakingBackend>();
   };

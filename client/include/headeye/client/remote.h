@@ -103,9 +103,12 @@ std::shared_ptr<grpc::Channel> MakeChannel(const RemoteOptions& options);
 // reported as UNAVAILABLE, "the server or the connection cancelled the
 // call ...", and retried like it. Other errors return at once
 // with the server's code, message and (when the server named one) field
-// payload; DEADLINE_EXCEEDED (a call that connected but did not finish in
-// time) is not retried. CheckHealth (health.h) is the exception that does
-// not wait: a probe reports what it sees.
+// payload. The deadline is per attempt: a stream it cuts after the attempt
+// delivered frames (a long clip, or a sink slower than the deadline allows)
+// goes on at once from the next frame, so a slow consumer still gets the
+// whole clip; DEADLINE_EXCEEDED from an attempt that delivered nothing, or
+// from Plan and ListModels, ends the call. CheckHealth (health.h) is the
+// exception that does not wait: a probe reports what it sees.
 absl::StatusOr<std::unique_ptr<Client>> MakeRemoteClient(
     const RemoteOptions& options);
 

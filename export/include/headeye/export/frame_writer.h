@@ -18,6 +18,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/request.h"
 
@@ -32,14 +33,17 @@ struct ClipInfo {
   // Index of the first frame the writer will get (--start-frame); the
   // buffered writers (glTF, BVH) reject a clip that starts elsewhere.
   uint32_t first_frame = 0;
-  // True when the frames carry the script channels: head_pitch_deg,
-  // eye_pitch_deg, gaze_pitch_deg, eyelid_closure and target_index. The
-  // caller decides up front (a text writer streams and cannot look ahead):
-  // every gaze script sets it, whether or not its pitches and lids happen
-  // to be zero, so a script's files always have the same columns; a single
-  // shift (horizontal, no blinks, one target) leaves it false and keeps
-  // the 7-column CSV and JSONL and the three-node rig. docs/export.md.
-  bool script_channels = false;
+  // The Frame fields the file carries beyond the seven of a single shift:
+  // the clip's Clip::channels(), decided up front because a text writer
+  // streams and cannot look ahead. Every gaze script has all three, whether
+  // or not its pitches and lids happen to be zero, so a script's files
+  // always have the same columns; a single shift (horizontal, no blinks,
+  // one target) has none and keeps the 7-column CSV and JSONL and the
+  // three-node rig. pitch adds head_pitch_deg, eye_pitch_deg and
+  // gaze_pitch_deg to CSV and JSONL (glTF and BVH rotate by the pitch in
+  // any case: 0 for a single shift); eyelid adds eyelid_closure, and the
+  // two lid joints to glTF and BVH; target adds target_index. docs/export.md.
+  ChannelSet channels;
   // The synthesis mode, recorded in the glTF file's asset.extras.
   SynthesisMode mode = SynthesisMode::kGazeLocked;
   // For a single shift, the request, recorded in asset.extras
@@ -47,7 +51,8 @@ struct ClipInfo {
   std::optional<GazeRequest> request;
 };
 
-// The ClipInfo of a single gaze shift: request.fps, no script channels.
+// The ClipInfo of a single gaze shift: request.fps, no channels beyond the
+// seven (Clip::MakeShift's channel set).
 ClipInfo ClipInfoFor(const GazeRequest& request, uint32_t first_frame = 0);
 
 // INVALID_ARGUMENT unless info.fps is finite and in (0, 1000].
@@ -82,17 +87,20 @@ absl::StatusOr<std::unique_ptr<FrameWriter>> MakeFrameWriter(
     std::string_view format, std::ostream* out);
 
 // One CSV line for `frame` (without the newline): index, time_s, the three
-// yaws in shortest round-trip form, then the phase names; with
-// `script_channels` also the three pitches, eyelid_closure (shortest form)
+// yaws in shortest round-trip form, then the phase names; then, as
+// `channels` has them, the three pitches, eyelid_closure (shortest form)
 // and target_index. Exposed for tests.
 void AppendCsvRow(const Frame& frame, std::string* out,
-                  bool script_channels = false);
+                  ChannelSet channels = {});
 inline constexpr char kCsvHeader[] =
     "index,time_s,head_yaw_deg,eye_yaw_deg,gaze_yaw_deg,eye_phase,head_phase";
-// The columns ClipInfo::script_channels appends to kCsvHeader (and the JSONL
-// keys it appends, in this order).
+// The columns a script's channel set (all three) appends to kCsvHeader (and
+// the JSONL keys it appends, in this order): the pitch channel's three, the
+// eyelid's one and the target's one.
 inline constexpr char kCsvScriptColumns[] =
     "head_pitch_deg,eye_pitch_deg,gaze_pitch_deg,eyelid_closure,target_index";
+// The CSV header for `channels`: kCsvHeader, then each channel's columns.
+std::string CsvHeader(ChannelSet channels);
 
 }  // namespace headeye::exporter
 

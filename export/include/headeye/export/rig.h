@@ -24,8 +24,8 @@ namespace headeye::exporter {
 inline constexpr char kHeadJoint[] = "head";
 inline constexpr char kLeftEyeJoint[] = "leftEye";
 inline constexpr char kRightEyeJoint[] = "rightEye";
-// Upper eyelids, present only in clips with script channels
-// (ClipInfo::script_channels): children of the head, pivoting at the eye
+// Upper eyelids, present only in clips with the eyelid channel
+// (ClipInfo::channels.eyelid): children of the head, pivoting at the eye
 // centres (kLeftEyeOffsetM, kRightEyeOffsetM) so that they close over the
 // eyeball, and not children of the eyes, because a lid does not turn with
 // the eye's yaw.

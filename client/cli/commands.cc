@@ -1,0 +1,203 @@
+// Copyright 2026 The headeye Authors.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "client/cli/commands.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "client/cli/commands/health_command.h"
+#include "client/cli/commands/models_command.h"
+#include "client/cli/commands/plan_command.h"
+#include "client/cli/commands/plot_command.h"
+#include "client/cli/commands/script_command.h"
+#include "client/cli/commands/synth_command.h"
+#ifdef HEADEYE_HAVE_CALIBRATION
+#include "client/cli/calibration_commands.h"
+#endif
+
+namespace headeye::cli {
+namespace {
+
+#ifdef HEADEYE_HAVE_CALIBRATION
+int CalibrateCommand(const CliOptions& options, const CommandEnv& env) {
+  return RunCalibrate(options, *env.out, *env.err);
+}
+int SimulateCommand(const CliOptions& options, const CommandEnv& env) {
+  return RunSimulateRecordings(options, *env.out, *env.err);
+}
+#else
+int CalibrateCommand(const CliOptions&, const CommandEnv& env) {
+  return ReportError(
+      absl::UnimplementedError(
+          "calibrate: this headeye was built without the calibration "
+          "library (HEADEYE_BUILD_CALIBRATION=OFF)"),
+      *env.err);
+}
+int SimulateCommand(const CliOptions&, const CommandEnv& env) {
+  return ReportError(
+      absl::UnimplementedError(
+          "simulate-recordings: this headeye was built without the "
+          "calibration library (HEADEYE_BUILD_CALIBRATION=OFF)"),
+      *env.err);
+}
+#endif
+
+// `flags` and those of every command that runs the model locally or on a
+// server.
+std::vector<const char*> WithBackEnd(std::vector<const char*> flags) {
+  flags.insert(flags.end(),
+               {"--local", "--model", "--target", "--deadline", "--max-retries",
+                "--initial-backoff", "--tls-ca", "--tls-cert", "--tls-key"});
+  return flags;
+}
+
+}  // namespace
+
+const std::vector<Command>& Commands() {
+  static const auto* const kCommands = new std::vector<Command>{
+      {"synth",
+       "--angle DEG --display-time S --fps HZ [--mode M] [--blinks]\n"
+       "[--seed N] [--start-frame K] [--format F] [--out FILE]",
+       "write one gaze shift's frames (glb needs --out); --blinks makes it\n"
+       "the one-target script with blinks (and the script's columns)",
+       WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
+                    "--start-frame", "--blinks", "--seed", "--format",
+                    "--out"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
+       }},
+      {"script",
+       "FILE.json|- [--mode M] [--blinks] [--seed N] [--start-frame K]\n"
+       "[--format F] [--out FILE]",
+       "write a gaze script's frames: proto3 JSON of headeye.v1.GazeScript\n"
+       "(targets with onset_s, yaw_deg, pitch_deg, display_time_s; start\n"
+       "pose; fps; mode; end_time_s; blinks; seed), read strictly (no\n"
+       "trailing commas, single quotes or fields given twice); see\n"
+       "examples/scripts/",
+       WithBackEnd({"--mode", "--start-frame", "--blinks", "--seed", "--format",
+                    "--out"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
+       },
+       1},
+      {"plan", "--angle DEG --display-time S --fps HZ [--mode M]",
+       "print a shift's plan (timeline, parameters, frame count) as JSON",
+       WithBackEnd({"--angle", "--display-time", "--fps", "--mode"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &PlanOptionsFrom, &RunPlan);
+       }},
+      {"plot",
+       "(--angle DEG --display-time S --fps HZ [--mode M] [--compare-modes]\n"
+       "| --script FILE.json) [--velocity] --out FILE.svg|FILE.png",
+       "draw head, eye and gaze against time with the phases: one shift,\n"
+       "the three modes side by side, or a script with its targets and lids",
+       WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
+                    "--start-frame", "--compare-modes", "--script", "--blinks",
+                    "--seed", "--velocity", "--out"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &PlotOptionsFrom, &RunPlot);
+       }},
+      {"health",
+       "[--target HOST:PORT]",
+       "print the server's grpc.health.v1 status; exit 0 only when SERVING",
+       {"--target", "--deadline", "--tls-ca", "--tls-cert", "--tls-key"},
+       &HealthCommand},
+      {"models",
+       "[--target HOST:PORT]",
+       "list the server's models: name, SHA-256 of the model file\n"
+       "('built-in' for paper), description",
+       {"--target", "--deadline", "--max-retries", "--initial-backoff",
+        "--tls-ca", "--tls-cert", "--tls-key"},
+       &ModelsCommand},
+      {"calibrate",
+       "--recordings DIR --out MODEL.json [--report DIR] [--name N]\n"
+       "[--description D] [analysis options]",
+       "fit a model file to recordings (docs/calibration.md)",
+       {"--recordings",
+        "--out",
+        "--report",
+        "--name",
+        "--description",
+        "--progress",
+        "--boundary-before-run",
+        "--image-width-px",
+        "--angle-of-view-deg",
+        "--saccade-min-change-deg",
+        "--saccade-min-run-samples",
+        "--vor-min-run-samples",
+        "--fixation-max-change-deg",
+        "--fixation-min-run-samples",
+        "--head-min-change-deg",
+        "--head-min-run-samples",
+        "--head-reverse-min-run-samples",
+        "--fit-max-iterations",
+        "--table-fps",
+        "--oculomotor-range-deg"},
+       &CalibrateCommand},
+      {"simulate-recordings",
+       "--model paper|FILE --out DIR [--seed N] [--subjects N]\n"
+       "[--sets N] [--noise] [simulator options]",
+       "write recordings simulated from a model",
+       {"--model",
+        "--out",
+        "--seed",
+        "--noise",
+        "--progress",
+        "--image-width-px",
+        "--angle-of-view-deg",
+        "--subjects",
+        "--sets",
+        "--angles",
+        "--display-times",
+        "--eye-rate-hz",
+        "--head-rate-hz",
+        "--lead-in-s",
+        "--tail-s",
+        "--eye-noise-px",
+        "--marker-noise-m",
+        "--blink-probability",
+        "--blink-min-s",
+        "--blink-max-s",
+        "--parameter-variation",
+        "--time-resolution-s",
+        "--pixel-resolution-px",
+        "--marker-resolution-m"},
+       &SimulateCommand},
+  };
+  return *kCommands;
+}
+
+const Command* FindCommand(std::string_view name) {
+  for (const Command& command : Commands()) {
+    if (name == command.name) return &command;
+  }
+  return nullptr;
+}
+
+std::string CommandNames() {
+  std::vector<std::string> names;
+  for (const Command& command : Commands()) names.push_back(command.name);
+  const std::string last = names.back();
+  names.pop_back();
+  return absl::StrCat(absl::StrJoin(names, ", "), " or ", last);
+}
+
+std::string CommandsHelp() {
+  std::string help = "Commands:\n";
+  auto indented = [](const char* text, const char* first, const char* rest) {
+    std::string out = first;
+    for (const char* c = text; *c != '\0'; ++c) {
+      out.push_back(*c);
+      if (*c == '\n') out.append(rest);
+    }
+    return out + "\n";
+  };
+  for (const Command& command : Commands()) {
+    absl::StrAppend(&help, "  ", command.name, " ",
+                    indented(command.synopsis, "", "      "),
+                    indented(command.help, "      ", "      "));
+  }
+  return help;
+}
+
+}  // namespace headeye::cli

@@ -1,0 +1,29 @@
+// Copyright 2026 The headeye Authors.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "client/cli/commands/synth_command.h"
+
+namespace headeye::cli {
+
+absl::StatusOr<SynthOptions> SynthOptionsFrom(const CliOptions& options,
+                                              const ModelChoice&) {
+  // A single shift's fields do not depend on the model's tables.
+  absl::StatusOr<GazeRequest> request = BuildRequest(options.request);
+  if (!request.ok()) return request.status();
+  SynthOptions synth;
+  synth.clip =
+      options.blinks.value_or(false)
+          ? ScriptClip(ScriptForRequest(*request, options.seed.value_or(0)),
+                       options.request.start_frame)
+          : ShiftClip(*request, options.request.start_frame);
+  synth.output.format = options.format;
+  synth.output.out = options.out;
+  return synth;
+}
+
+absl::Status RunSynth(const SynthOptions& options, Client& client,
+                      const CommandEnv& env) {
+  return WriteClip(options.output, client, options.clip, *env.out);
+}
+
+}  // namespace headeye::cli
