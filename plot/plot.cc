@@ -178,20 +178,16 @@ std::vector<Interval> RunsOf(const std::vector<Frame>& frames,
   return out;
 }
 
-std::vector<Interval> EyeIntervalsOf(const PlotCurves& c, double end_s) {
-  if (c.plan.has_value()) return EyeIntervals(*c.plan, end_s);
+std::vector<Interval> EyeIntervalsOf(const PlotClip& c, double end_s) {
+  const std::optional<GazePlan>& plan = c.description.plan;
+  if (plan.has_value()) return EyeIntervals(*plan, end_s);
   return RunsOf(c.frames, &Frame::eye_phase, &EyeBand, end_s);
 }
 
-std::vector<Interval> HeadIntervalsOf(const PlotCurves& c, double end_s) {
-  if (c.plan.has_value()) return HeadIntervals(*c.plan, end_s);
+std::vector<Interval> HeadIntervalsOf(const PlotClip& c, double end_s) {
+  const std::optional<GazePlan>& plan = c.description.plan;
+  if (plan.has_value()) return HeadIntervals(*plan, end_s);
   return RunsOf(c.frames, &Frame::head_phase, &HeadBand, end_s);
-}
-
-// The targets a panel marks: the caller's, or the plan's one.
-std::vector<PlotTarget> TargetsOf(const PlotCurves& c) {
-  if (!c.targets.empty() || !c.plan.has_value()) return c.targets;
-  return {PlotTarget{0.0, c.plan->request.angle_deg, 0.0}};
 }
 
 // Fills [x(start), x(end)) x [top, top + height) for each interval inside
@@ -315,11 +311,12 @@ void ClipTo(cairo_t* cr, const PanelGeometry& g) {
   cairo_clip(cr);
 }
 
-// Target levels, dashed per segment (onset to the next onset), and for
-// caller-given targets the onset ticks, labelled in the yaw row.
-void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotCurves& c,
+// Target levels, dashed per segment (onset to the next onset), and where
+// the description marks onsets the ticks, labelled in the yaw row.
+void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotClip& c,
                  bool pitch_row, bool with_pitch) {
-  const std::vector<PlotTarget> targets = TargetsOf(c);
+  const std::vector<PlotTarget>& targets = c.description.targets;
+  const bool marks = c.description.mark_onsets;
   const double right = g.left_px + g.width_px;
   const double dashes[] = {8.0, 5.0};
   for (size_t k = 0; k < targets.size(); ++k) {
@@ -331,11 +328,11 @@ void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotCurves& c,
     SetColour(cr, kTargetColour);
     cairo_set_line_width(cr, 1.5);
     cairo_set_dash(cr, dashes, 2, 0);
-    cairo_move_to(cr, c.targets.empty() ? g.left_px : x0, g.YForYaw(level));
+    cairo_move_to(cr, marks ? x0 : g.left_px, g.YForYaw(level));
     cairo_line_to(cr, x1, g.YForYaw(level));
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
-    if (c.targets.empty()) continue;
+    if (!marks) continue;
     const double x = std::round(g.XForTime(targets[k].onset_s)) + 0.5;
     cairo_set_line_width(cr, 1.5);
     cairo_move_to(cr, x, g.top_px);
@@ -352,20 +349,20 @@ void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotCurves& c,
   }
 }
 
-bool HasPitch(const PlotCurves& c) {
+bool HasPitch(const PlotClip& c) {
   for (const Frame& f : c.frames) {
     if (f.head_pitch_deg != 0 || f.eye_pitch_deg != 0 ||
         f.gaze_pitch_deg != 0) {
       return true;
     }
   }
-  for (const PlotTarget& t : c.targets) {
+  for (const PlotTarget& t : c.description.targets) {
     if (t.pitch_deg != 0) return true;
   }
   return false;
 }
 
-bool HasLids(const PlotCurves& c) {
+bool HasLids(const PlotClip& c) {
   for (const Frame& f : c.frames) {
     if (f.eyelid_closure > 0) return true;
   }
@@ -373,7 +370,7 @@ bool HasLids(const PlotCurves& c) {
 }
 
 void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
-               const PlotCurves& curves, const std::string& subtitle) {
+               const PlotClip& curves, const std::string& subtitle) {
   const PanelGeometry& g = layout.panels[column];
   const bool pitch = !layout.pitch_panels.empty();
   const bool velocity = !layout.velocity_panels.empty();
@@ -577,9 +574,9 @@ absl::Status CairoError(const char* what, cairo_status_t status) {
       absl::StrCat("plot: ", what, ": ", cairo_status_to_string(status)));
 }
 
-std::string SubtitleFor(const PlotCurves& curves) {
-  if (!curves.label.empty() || !curves.plan.has_value()) return curves.label;
-  return absl::StrCat(std::string(SynthesisModeName(curves.plan->request.mode)),
+std::string SubtitleFor(const PlotClip& clip) {
+  if (!clip.description.label.empty()) return clip.description.label;
+  return absl::StrCat(std::string(SynthesisModeName(clip.description.mode)),
                       " mode");
 }
 
@@ -646,7 +643,41 @@ std::vector<double> Velocity(const std::vector<Frame>& frames,
   return out;
 }
 
-absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotCurves>& panels,
+ClipDescription DescribeShift(const GazePlan& plan) {
+  ClipDescription description;
+  description.targets = {PlotTarget{0.0, plan.request.angle_deg, 0.0}};
+  description.mode = plan.request.mode;
+  description.end_time_s = plan.end_time_s;
+  description.plan = plan;
+  return description;
+}
+
+ClipDescription DescribeScript(const GazeScript& script) {
+  ClipDescription description;
+  for (const GazeTarget& t : script.targets) {
+    description.targets.push_back({t.onset_s, t.yaw_deg, t.pitch_deg});
+  }
+  description.mark_onsets = true;
+  description.mode = script.mode;
+  description.end_time_s = script.end_time_s;
+  description.label = absl::StrCat(std::string(SynthesisModeName(script.mode)),
+                                   " mode", script.blinks ? ", blinks" : "");
+  return description;
+}
+
+PlotClip ToPlotClip(const PlotCurves& curves) {
+  PlotClip clip;
+  clip.frames = curves.frames;
+  if (curves.plan.has_value()) clip.description = DescribeShift(*curves.plan);
+  if (!curves.targets.empty() || !curves.plan.has_value()) {
+    clip.description.targets = curves.targets;
+    clip.description.mark_onsets = true;
+  }
+  clip.description.label = curves.label;
+  return clip;
+}
+
+absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotClip>& panels,
                                       const PlotOptions& options) {
   if (panels.empty()) return absl::InvalidArgumentError("plot: no panels");
   double end_s = 0.0;
@@ -655,15 +686,15 @@ absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotCurves>& panels,
   double v_lo = 0.0, v_hi = 0.0;          // Velocity.
   bool pitch = false;
   bool lids = false;
-  for (const PlotCurves& p : panels) {
+  for (const PlotClip& p : panels) {
     if (p.frames.empty()) {
       return absl::InvalidArgumentError("plot: a panel has no frames");
     }
     pitch = pitch || HasPitch(p);
     lids = lids || HasLids(p);
     end_s = std::max(end_s, p.frames.back().time_s);
-    if (p.plan.has_value()) end_s = std::max(end_s, p.plan->end_time_s);
-    for (const PlotTarget& t : TargetsOf(p)) {
+    end_s = std::max(end_s, p.description.end_time_s);
+    for (const PlotTarget& t : p.description.targets) {
       lo = std::min(lo, t.yaw_deg);
       hi = std::max(hi, t.yaw_deg);
       pitch_lo = std::min(pitch_lo, t.pitch_deg);
@@ -713,7 +744,9 @@ absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotCurves>& panels,
   PlotLayout layout;
   const double count = static_cast<double>(panels.size());
   bool subtitles = panels.size() > 1;
-  for (const PlotCurves& p : panels) subtitles = subtitles || !p.label.empty();
+  for (const PlotClip& p : panels) {
+    subtitles = subtitles || !p.description.label.empty();
+  }
   const double top = kTitleHeight + (subtitles ? kSubtitleHeight : 0);
   layout.width_px = static_cast<int>(kLeftMargin + count * kDataWidth +
                                      (count - 1) * kPanelGap + kLegendWidth);
@@ -765,6 +798,14 @@ absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotCurves>& panels,
 absl::Status RenderPlot(const std::vector<PlotCurves>& panels,
                         const PlotOptions& options, PlotImageFormat format,
                         std::ostream* out) {
+  std::vector<PlotClip> clips;
+  for (const PlotCurves& curves : panels) clips.push_back(ToPlotClip(curves));
+  return RenderPlot(clips, options, format, out);
+}
+
+absl::Status RenderPlot(const std::vector<PlotClip>& panels,
+                        const PlotOptions& options, PlotImageFormat format,
+                        std::ostream* out) {
   absl::StatusOr<PlotLayout> layout = LayoutPlot(panels, options);
   if (!layout.ok()) return layout.status();
 
@@ -791,8 +832,8 @@ absl::Status RenderPlot(const std::vector<PlotCurves>& panels,
     DrawText(cr.get(), options.title, layout->width_px / 2.0, 30, 17, 0.5,
              true);
     bool subtitles = panels.size() > 1;
-    for (const PlotCurves& p : panels) {
-      subtitles = subtitles || !p.label.empty();
+    for (const PlotClip& p : panels) {
+      subtitles = subtitles || !p.description.label.empty();
     }
     for (size_t i = 0; i < panels.size(); ++i) {
       DrawPanel(cr.get(), *layout, i, panels[i],

@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "client/cli/cli.h"
@@ -33,7 +34,7 @@ namespace {
 
 using plot::AxisRange;
 using plot::PanelGeometry;
-using plot::PlotCurves;
+using plot::PlotClip;
 using plot::PlotImageFormat;
 using plot::PlotLayout;
 using plot::PlotOptions;
@@ -133,12 +134,12 @@ void ExpectNotBlank(const Image& image) {
 }
 
 // The plan and frames [start_frame, N) of `c`, straight from the model.
-PlotCurves Curves(const ExportCase& c) {
-  PlotCurves curves;
+PlotClip Curves(const ExportCase& c) {
+  PlotClip curves;
   absl::StatusOr<GazePlan> plan = MakeGazePlan(c.Request());
   EXPECT_TRUE(plan.ok()) << plan.status();
   if (!plan.ok()) return curves;
-  curves.plan = *plan;
+  curves.description = plot::DescribeShift(*plan);
   for (uint32_t i = c.start_frame; i < plan->frame_count; ++i) {
     curves.frames.push_back(EvaluateFrame(*plan, i));
   }
@@ -155,7 +156,7 @@ const ExportCase kNatural55 = {"natural", 55, 2.0, 120, SynthesisMode::kNatural,
 constexpr double kHoldTimeS = 1.8;
 
 void ExpectPaperCurves(const Image& image, const PanelGeometry& g,
-                       const PlotCurves& curves) {
+                       const PlotClip& curves) {
   const Frame& last = curves.frames.back();
   EXPECT_TRUE(
       CurveAt(image, g, kHoldTimeS, last.head_yaw_deg, plot::kHeadColour));
@@ -184,7 +185,7 @@ class PlotRenderTest : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(dir_.ok()); }
 
-  std::unique_ptr<Image> Render(const std::vector<PlotCurves>& panels,
+  std::unique_ptr<Image> Render(const std::vector<PlotClip>& panels,
                                 const PlotOptions& options) {
     const std::string path = dir_.File("plot.png");
     std::ofstream out(path, std::ios::binary);
@@ -198,7 +199,7 @@ class PlotRenderTest : public ::testing::Test {
 };
 
 TEST_F(PlotRenderTest, CurvesLieWhereTheDataSaysWithFixedRanges) {
-  const PlotCurves curves = Curves(kPaper55);
+  const PlotClip curves = Curves(kPaper55);
   PlotOptions options;
   options.title = "fixed ranges";
   options.time_range_s = AxisRange{0.0, 2.5};
@@ -225,9 +226,9 @@ TEST_F(PlotRenderTest, CurvesLieWhereTheDataSaysWithFixedRanges) {
 }
 
 TEST_F(PlotRenderTest, AutomaticRangesHoldEveryCurveAndTheTarget) {
-  const PlotCurves paper = Curves(kPaper55);
+  const PlotClip paper = Curves(kPaper55);
   const ExportCase negative = {"neg", -70, 0.5, 60, SynthesisMode::kPaper, 0};
-  const PlotCurves other = Curves(negative);
+  const PlotClip other = Curves(negative);
   const absl::StatusOr<PlotLayout> layout =
       plot::LayoutPlot({paper, other}, PlotOptions{});
   ASSERT_TRUE(layout.ok());
@@ -244,9 +245,9 @@ TEST_F(PlotRenderTest, AutomaticRangesHoldEveryCurveAndTheTarget) {
   EXPECT_LE(a.yaw_deg.min, -70.0);
   EXPECT_GE(a.yaw_deg.max, 55.0);
   EXPECT_EQ(a.time_s.min, 0.0);
-  EXPECT_GE(a.time_s.max,
-            std::max(paper.plan->end_time_s, other.plan->end_time_s));
-  for (const PlotCurves* c : {&paper, &other}) {
+  EXPECT_GE(a.time_s.max, std::max(paper.description.plan->end_time_s,
+                                   other.description.plan->end_time_s));
+  for (const PlotClip* c : {&paper, &other}) {
     for (const Frame& f : c->frames) {
       for (double v : {f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg}) {
         ASSERT_GT(v, a.yaw_deg.min);
@@ -270,7 +271,7 @@ TEST_F(PlotRenderTest, ZeroTargetStillHasARange) {
 TEST_F(PlotRenderTest, RejectsBadLayouts) {
   EXPECT_EQ(plot::LayoutPlot({}, PlotOptions{}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  PlotCurves empty = Curves(kPaper55);
+  PlotClip empty = Curves(kPaper55);
   empty.frames.clear();
   EXPECT_EQ(plot::LayoutPlot({empty}, PlotOptions{}).status().code(),
             absl::StatusCode::kInvalidArgument);
@@ -304,9 +305,9 @@ TEST(PlotVelocityTest, CentralDifferencesInsideOneSidedAtTheEnds) {
 }
 
 TEST_F(PlotRenderTest, VelocityRowsSitUnderEachPanelOnTheSameTimeAxis) {
-  const PlotCurves locked = Curves(kLocked55);
-  const PlotCurves paper = Curves(kPaper55);
-  const PlotCurves natural = Curves(kNatural55);
+  const PlotClip locked = Curves(kLocked55);
+  const PlotClip paper = Curves(kPaper55);
+  const PlotClip natural = Curves(kNatural55);
   const absl::StatusOr<PlotLayout> plain =
       plot::LayoutPlot({locked, paper, natural}, PlotOptions{});
   PlotOptions options;
@@ -333,7 +334,7 @@ TEST_F(PlotRenderTest, VelocityRowsSitUnderEachPanelOnTheSameTimeAxis) {
     EXPECT_LT(v.yaw_deg.min, 0.0);  // Holds 0 and the PAPER eye's return.
   }
   // The velocity range holds every velocity of every panel.
-  for (const PlotCurves* c : {&locked, &paper, &natural}) {
+  for (const PlotClip* c : {&locked, &paper, &natural}) {
     for (double Frame::*m :
          {&Frame::head_yaw_deg, &Frame::eye_yaw_deg, &Frame::gaze_yaw_deg}) {
       for (double v : plot::Velocity(c->frames, m)) {
@@ -360,7 +361,7 @@ std::pair<size_t, int> Peaks(const std::vector<double>& v, double floor) {
 }
 
 TEST_F(PlotRenderTest, NaturalVelocityHasOneSmoothPeakPerPartWhereDrawn) {
-  const PlotCurves natural = Curves(kNatural55);
+  const PlotClip natural = Curves(kNatural55);
   PlotOptions options;
   options.velocity = true;
   const absl::StatusOr<PlotLayout> layout =
@@ -401,20 +402,43 @@ TEST_F(PlotRenderTest, NaturalVelocityHasOneSmoothPeakPerPartWhereDrawn) {
   EXPECT_TRUE(NoCurveAt(*image, v, hf.time_s, head[head_peak] + 60, 2));
 }
 
-// A gaze script's panel: frames with pitch and blinks, the targets filled
-// by the caller, no plan.
-PlotCurves ScriptCurves() {
-  PlotCurves curves;
+// A gaze script's panel: frames with pitch and blinks, described by the
+// script (targets with marked onsets, no plan).
+PlotClip ScriptCurves() {
+  PlotClip curves;
   curves.frames = ScriptFrames();
-  for (const GazeTarget& t : ExportScript().targets) {
-    curves.targets.push_back({t.onset_s, t.yaw_deg, t.pitch_deg});
-  }
-  curves.label = "script, NATURAL mode";
+  curves.description = plot::DescribeScript(ExportScript());
+  curves.description.label = "script, NATURAL mode";
   return curves;
 }
 
+// The earlier panel type draws the same PNG bytes as the clip it converts
+// to, for a shift (its plan) and a script (its targets).
+TEST_F(PlotRenderTest, TheDeprecatedPanelTypeDrawsTheSameImage) {
+  const PlotClip shift = Curves(kPaper55);
+  plot::PlotCurves old_shift{*shift.description.plan, shift.frames};
+  const PlotClip script = ScriptCurves();
+  plot::PlotCurves old_script;
+  old_script.frames = script.frames;
+  old_script.targets = script.description.targets;
+  old_script.label = script.description.label;
+  for (const auto& [clip, curves] :
+       {std::pair<const PlotClip&, const plot::PlotCurves&>{shift, old_shift},
+        {script, old_script}}) {
+    std::ostringstream a, b;
+    ASSERT_TRUE(
+        plot::RenderPlot({clip}, PlotOptions{}, PlotImageFormat::kPng, &a)
+            .ok());
+    ASSERT_TRUE(plot::RenderPlot(std::vector<plot::PlotCurves>{curves},
+                                 PlotOptions{}, PlotImageFormat::kPng, &b)
+                    .ok());
+    EXPECT_GT(a.str().size(), 1000u);
+    EXPECT_TRUE(a.str() == b.str());
+  }
+}
+
 TEST_F(PlotRenderTest, ScriptsGetAPitchRowTargetMarksAndALidStrip) {
-  const PlotCurves script = ScriptCurves();
+  const PlotClip script = ScriptCurves();
   PlotOptions options;
   options.title = "script";
   options.velocity = true;
@@ -447,7 +471,7 @@ TEST_F(PlotRenderTest, ScriptsGetAPitchRowTargetMarksAndALidStrip) {
   }
   EXPECT_TRUE(level) << "no target level at pitch -10 after 0.9 s";
   // Each onset has a tick at the top of the yaw row.
-  for (const plot::PlotTarget& t : script.targets) {
+  for (const plot::PlotTarget& t : script.description.targets) {
     const int x = static_cast<int>(std::floor(yaw.XForTime(t.onset_s)));
     const int y = static_cast<int>(yaw.top_px) + 4;
     EXPECT_TRUE(Same(image->At(x, y), plot::kTargetColour) ||
@@ -526,7 +550,7 @@ TEST_F(PlotCliTest, PngOfThePaperCase) {
   EXPECT_EQ(r.stdout_text, "");
   const auto image = Image::Load(path);
   ASSERT_NE(image, nullptr);
-  const PlotCurves curves = Curves(kPaper55);
+  const PlotClip curves = Curves(kPaper55);
   const absl::StatusOr<PlotLayout> layout =
       plot::LayoutPlot({curves}, PlotOptions{});
   ASSERT_TRUE(layout.ok());
@@ -545,11 +569,11 @@ TEST_F(PlotCliTest, CompareModesDrawsTheThreeModesSideBySide) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto image = Image::Load(path);
   ASSERT_NE(image, nullptr);
-  const PlotCurves locked = Curves(kLocked55);
-  const PlotCurves paper = Curves(kPaper55);
+  const PlotClip locked = Curves(kLocked55);
+  const PlotClip paper = Curves(kPaper55);
   ExportCase natural_case = kNatural55;
   natural_case.fps = kLocked55.fps;
-  const PlotCurves natural = Curves(natural_case);
+  const PlotClip natural = Curves(natural_case);
   PlotOptions options;
   options.velocity = true;
   const absl::StatusOr<PlotLayout> layout =
@@ -576,7 +600,7 @@ TEST_F(PlotCliTest, CompareModesDrawsTheThreeModesSideBySide) {
   // The velocity rows: the head's peak in each mode where its frames put it.
   // (GAZE_LOCKED is left out: its gaze velocity crosses the head's there.)
   for (size_t i = 1; i < 3; ++i) {
-    const PlotCurves& c = i == 1 ? paper : natural;
+    const PlotClip& c = i == 1 ? paper : natural;
     const std::vector<double> head =
         plot::Velocity(c.frames, &Frame::head_yaw_deg);
     const size_t peak = Peaks(head, 1.0).first;

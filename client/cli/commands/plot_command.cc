@@ -60,19 +60,21 @@ absl::StatusOr<std::vector<Frame>> FetchFrames(Client& client,
   return frames;
 }
 
-// A single shift's panel: its plan (the phases' exact times) and frames.
-absl::StatusOr<plot::PlotCurves> ShiftPanel(Client& client,
-                                            const GazeRequest& request,
-                                            uint32_t start_frame) {
-  plot::PlotCurves curves;
-  absl::StatusOr<GazePlan> plan = client.Plan(request);
-  if (!plan.ok()) return WithFlag(plan.status());
-  curves.plan = *std::move(plan);
-  absl::StatusOr<std::vector<Frame>> frames =
-      FetchFrames(client, ShiftClip(request, start_frame));
+// A clip's panel: its frames and description (a single shift's from its
+// plan, whose exact times place the phase bands; a script's from itself).
+absl::StatusOr<plot::PlotClip> Panel(Client& client, const ClipInput& clip) {
+  plot::PlotClip panel;
+  if (const GazeRequest* request = std::get_if<GazeRequest>(&clip.source)) {
+    absl::StatusOr<GazePlan> plan = client.Plan(*request);
+    if (!plan.ok()) return WithFlag(plan.status());
+    panel.description = plot::DescribeShift(*plan);
+  } else {
+    panel.description = plot::DescribeScript(std::get<GazeScript>(clip.source));
+  }
+  absl::StatusOr<std::vector<Frame>> frames = FetchFrames(client, clip);
   if (!frames.ok()) return frames.status();
-  curves.frames = *std::move(frames);
-  return curves;
+  panel.frames = *std::move(frames);
+  return panel;
 }
 
 }  // namespace
@@ -82,7 +84,7 @@ absl::Status RunPlot(const PlotCommandOptions& options, Client& client,
   absl::StatusOr<plot::PlotImageFormat> format =
       plot::PlotFormatForPath(options.out);
   if (!format.ok()) return OutError(format.status());
-  std::vector<plot::PlotCurves> panels;
+  std::vector<ClipInput> clips;
   plot::PlotOptions plot_options;
   plot_options.velocity = options.velocity;
   if (!options.script_path.empty()) {
@@ -90,28 +92,22 @@ absl::Status RunPlot(const PlotCommandOptions& options, Client& client,
         options.script_path, *env.in, options.overrides, options.model);
     if (!clip.ok()) return clip.status();
     const GazeScript& script = std::get<GazeScript>(clip->source);
-    plot::PlotCurves curves;
-    for (const GazeTarget& t : script.targets) {
-      curves.targets.push_back({t.onset_s, t.yaw_deg, t.pitch_deg});
-    }
-    curves.label = absl::StrCat(std::string(SynthesisModeName(script.mode)),
-                                " mode", script.blinks ? ", blinks" : "");
-    absl::StatusOr<std::vector<Frame>> frames = FetchFrames(client, *clip);
-    if (!frames.ok()) return frames.status();
-    curves.frames = *std::move(frames);
-    panels.push_back(std::move(curves));
     plot_options.title =
         absl::StrCat("Gaze script: ", script.targets.size(), " targets, ",
                      FormatShortest(script.fps), " fps");
+    clips.push_back(*std::move(clip));
   } else {
     for (const GazeRequest& request : options.requests) {
-      absl::StatusOr<plot::PlotCurves> curves =
-          ShiftPanel(client, request, options.start_frame);
-      if (!curves.ok()) return curves.status();
-      panels.push_back(*std::move(curves));
+      clips.push_back(ShiftClip(request, options.start_frame));
     }
     plot_options.title =
         plot::PlotTitle(options.requests.front(), !options.compare_modes);
+  }
+  std::vector<plot::PlotClip> panels;
+  for (const ClipInput& clip : clips) {
+    absl::StatusOr<plot::PlotClip> panel = Panel(client, clip);
+    if (!panel.ok()) return panel.status();
+    panels.push_back(*std::move(panel));
   }
   AtomicFile file(options.out);
   absl::StatusOr<std::ostream*> opened = file.Open();

@@ -29,6 +29,7 @@
 #include "headeye/model/frame.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
+#include "headeye/model/script.h"
 
 namespace headeye::plot {
 
@@ -45,26 +46,56 @@ struct PlotTarget {
   double pitch_deg = 0.0;  // Body frame, + up.
 };
 
-// What one panel (a column) draws. The frames give the curves as the clip
-// samples them; the phases come from the plan's exact times when there is
-// one (a single shift), otherwise from the frames' eye_phase and head_phase
-// (each run of one phase from its first frame to the next run's first).
-struct PlotCurves {
-  // A single shift's plan; unset for a clip that is not one GazeRequest.
+// What a clip is, for drawing it beside its frames: one description for a
+// single shift and a gaze script alike (DescribeShift, DescribeScript).
+struct ClipDescription {
+  // The targets in onset order; each one's level is drawn dashed from its
+  // onset to the next one's (yaw in the yaw row, pitch in the pitch row).
+  std::vector<PlotTarget> targets;
+  // Whether each onset gets a tick labelled "k: yaw[, pitch]" (k from 1),
+  // as a script's targets do; false draws the one target of a single
+  // shift as a level from the panel's left edge, without a tick.
+  bool mark_onsets = false;
+  SynthesisMode mode = SynthesisMode::kGazeLocked;
+  // The clip's end, seconds; the time axis reaches at least this and the
+  // last frame. 0: the last frame's time.
+  double end_time_s = 0.0;
+  // The panel's subtitle: drawn when there are several panels or any
+  // panel has one; empty: "<MODE> mode".
+  std::string label;
+  // A single shift's plan, whose exact times place the phase bands; unset,
+  // the bands follow the frames' eye_phase and head_phase (each run of one
+  // phase from its first frame to the next run's first).
   std::optional<GazePlan> plan;
+};
+
+// The description of the single shift `plan` describes: its one target
+// at onset 0, its mode and end, its plan.
+ClipDescription DescribeShift(const GazePlan& plan);
+
+// The description of `script`: its targets with marked onsets, its mode
+// and end, the subtitle "<MODE> mode[, blinks]".
+ClipDescription DescribeScript(const GazeScript& script);
+
+// One panel (a column): a clip's frames and its description.
+struct PlotClip {
   std::vector<Frame> frames;  // Increasing time, at least one.
-  // The targets, in onset order. Empty: the plan's one target at onset 0
-  // (plan.request.angle_deg, pitch 0), drawn as a dashed level without an
-  // onset mark. Given: each target's level is drawn dashed from its onset
-  // to the next one's (yaw in the yaw row, pitch in the pitch row), and its
-  // onset as a tick labelled "k: yaw[, pitch]" (k from 1).
-  // (Default member initializers, so that PlotCurves{plan, frames} stays
-  // free of -Wmissing-field-initializers.)
+  ClipDescription description;
+};
+
+// Deprecated: the earlier panel type, kept for code written against it;
+// RenderPlot converts it with ToPlotClip. New code uses PlotClip.
+struct PlotCurves {
+  std::optional<GazePlan> plan;  // Set: DescribeShift(plan).
+  std::vector<Frame> frames;
+  // Given (with no plan): the targets with marked onsets.
   std::vector<PlotTarget> targets = {};
-  // The panel's subtitle; empty: "<MODE> mode" from the plan (only drawn
-  // when there are several panels or a label is given).
   std::string label = {};
 };
+
+// `curves` as a PlotClip: DescribeShift of its plan when it has one; its
+// targets, when given, with marked onsets; its label.
+PlotClip ToPlotClip(const PlotCurves& curves);
 
 // Angular velocity of `member` (a yaw or pitch field), deg/s, one value per
 // frame: central differences (x[i+1] - x[i-1]) / (t[i+1] - t[i-1]) inside,
@@ -117,7 +148,7 @@ struct PlotLayout {
   int width_px = 0;
   int height_px = 0;
   std::vector<PanelGeometry> panels;  // Yaw rows, left to right, one per
-                                      // PlotCurves.
+                                      // PlotClip.
   // Pitch rows (same x as panels), or empty when every pitch is 0.
   std::vector<PanelGeometry> pitch_panels;
   // Velocity rows, or empty without PlotOptions::velocity.
@@ -133,7 +164,7 @@ struct PlotLayout {
 
 // The layout RenderPlot uses for these panels and options.
 // INVALID_ARGUMENT for no panels, a panel without frames or an empty range.
-absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotCurves>& panels,
+absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotClip>& panels,
                                       const PlotOptions& options);
 
 // Colours of the drawing, 0-255 per channel; curves are drawn opaque, so a
@@ -152,6 +183,10 @@ inline constexpr double kCurveWidthPx = 2.5;
 
 // Draws the panels and writes the image to `out` (binary for PNG). Errors:
 // those of LayoutPlot; INTERNAL if cairo fails; DATA_LOSS if the stream does.
+absl::Status RenderPlot(const std::vector<PlotClip>& panels,
+                        const PlotOptions& options, PlotImageFormat format,
+                        std::ostream* out);
+// Deprecated: RenderPlot of each panel's ToPlotClip.
 absl::Status RenderPlot(const std::vector<PlotCurves>& panels,
                         const PlotOptions& options, PlotImageFormat format,
                         std::ostream* out);
