@@ -196,6 +196,16 @@ std::string CommandsHelp() {
     absl::StrAppend(&help, "  ", command.name, " ",
                     indented(command.synopsis, "", "      "),
                     indented(command.help, "      ", "      "));
+    // Its flags, wrapped at 76 columns.
+    std::string line = "      flags:";
+    for (const char* flag : command.flags) {
+      if (line.size() + 1 + std::string_view(flag).size() > 76) {
+        absl::StrAppend(&help, line, "\n");
+        line = "            ";
+      }
+      absl::StrAppend(&line, " ", flag);
+    }
+    absl::StrAppend(&help, line, "\n");
   }
   return help;
 }

@@ -9,10 +9,13 @@
 #ifndef HEADEYE_CLIENT_CLI_COMMANDS_H_
 #define HEADEYE_CLIENT_CLI_COMMANDS_H_
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "client/cli/cli.h"
 
 namespace headeye::cli {
@@ -41,7 +44,8 @@ const Command* FindCommand(std::string_view name);
 // "synth, script, plan, ... or simulate-recordings".
 std::string CommandNames();
 
-// The "Commands:" section of --help, from the table.
+// The "Commands:" section of --help, from the table: each command's
+// synopsis, help and flags.
 std::string CommandsHelp();
 
 // The run of a command that calls the model: resolves the model

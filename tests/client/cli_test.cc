@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -513,6 +514,35 @@ TEST(CliHelpTest, ExitsWithoutRunningAndMentionsEachFlag) {
     EXPECT_THAT(text, HasSubstr(flag));
   }
   EXPECT_THAT(text, HasSubstr("synth"));
+}
+
+// The command table's flag lists name real flags: every one a command
+// lists under "flags:" is documented in the Flags section.
+TEST(CliHelpTest, EveryCommandsFlagsAreRealFlags) {
+  const SubprocessResult run = RunHeadeye({"--help"});
+  ASSERT_EQ(run.exit_code, 0) << run.Describe();
+  const std::vector<std::string> lines = SplitLines(run.stdout_text);
+  std::vector<std::string> documented, listed;
+  bool in_flags_section = false, in_list = false;
+  for (const std::string& line : lines) {
+    if (line.rfind("Flags", 0) == 0) in_flags_section = true;
+    if (in_flags_section && line.rfind("  --", 0) == 0) {
+      // "  --name (default ...)".
+      documented.push_back(line.substr(2, line.find(' ', 2) - 2));
+    }
+    if (in_flags_section) continue;
+    const size_t at = line.find("flags:");
+    in_list = at != std::string::npos ||
+              (in_list && line.rfind("             --", 0) == 0);
+    if (!in_list) continue;
+    std::istringstream words(at == std::string::npos ? line
+                                                     : line.substr(at + 6));
+    for (std::string word; words >> word;) listed.push_back(word);
+  }
+  EXPECT_GT(listed.size(), 60u);
+  for (const std::string& flag : listed) {
+    EXPECT_THAT(documented, ::testing::Contains(flag));
+  }
 }
 
 // "--help documents every flag with its unit and range".
