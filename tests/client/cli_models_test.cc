@@ -182,6 +182,19 @@ TEST(CliModelValidationTest, AStartPoseIsCheckedAgainstTheChosenModel) {
   // Frame 0 holds the start pose: the eye at 60 degrees.
   EXPECT_THAT(lines[1], StartsWith("0,0,0,60,60,"));
 
+  // Remotely the server's model decides: served as "wide" the script runs
+  // there as it does locally; the built-in "paper" refuses it here.
+  ServerProcess server;
+  ASSERT_TRUE(server.Start({"--model=wide=" + model}));
+  const SubprocessResult served = RunHeadeye(
+      {"script", script, "--target=" + server.target(), "--model=wide"});
+  ASSERT_TRUE(served.ok()) << served.Describe();
+  EXPECT_EQ(served.stdout_text, custom.stdout_text);
+  const SubprocessResult served_paper = RunHeadeye(
+      {"script", script, "--target=" + server.target(), "--model=paper"});
+  EXPECT_EQ(served_paper.exit_code, 2) << served_paper.Describe();
+  EXPECT_THAT(served_paper.stderr_text, HasSubstr("start.eye_yaw_deg"));
+
   // A missing model file is reported before the script is read.
   const SubprocessResult missing = RunHeadeye(
       {"script", dir.File("none.json"), "--local", "--model=" + model + "x"});
