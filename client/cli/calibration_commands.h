@@ -3,8 +3,8 @@
 //
 // `headeye calibrate` and `headeye simulate-recordings`: the calibration
 // library (headeye::calibration) behind CLI flags. Built only with
-// HEADEYE_BUILD_CALIBRATION=ON; without it, cli.cc answers both commands
-// with "not built".
+// HEADEYE_BUILD_CALIBRATION=ON; without it, the command table
+// (commands.cc) answers both commands with "not built".
 
 #ifndef HEADEYE_CLIENT_CLI_CALIBRATION_COMMANDS_H_
 #define HEADEYE_CLIENT_CLI_CALIBRATION_COMMANDS_H_
