@@ -21,6 +21,7 @@ add_library(headeye_calibration
   recordings.cc
   report.cc
   simulate.cc
+  trajectory.cc
 )
 add_library(headeye::calibration ALIAS headeye_calibration)
 set_target_properties(headeye_calibration PROPERTIES EXPORT_NAME calibration)

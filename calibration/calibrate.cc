@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "calibration/progress_ticker.h"
+#include "headeye/calibration/trajectory.h"
 #include "headeye/model/numbers.h"
 #include "proto/model_file.h"
 
@@ -130,15 +131,29 @@ absl::StatusOr<CalibrationResult> CalibrateRecordings(
   if (absl::Status s = ValidateCalibrationOptions(options); !s.ok()) return s;
   CalibrationResult result;
   result.options = options;
+  const bool trajectory = options.method == CalibrationMethod::kTrajectory;
   result.trials.reserve(recordings.trials.size());
   {
+    // The trajectory method starts from the boundaries at the last sample
+    // of each part, the ones closest to the true boundaries.
+    CalibrationOptions segmentation = options;
+    if (trajectory) segmentation.boundary_before_run = true;
     internal::ProgressTicker ticker(progress, Stage::kAnalysing,
                                     recordings.trials.size());
     for (const TrialRecording& trial : recordings.trials) {
-      result.trials.push_back(AnalyzeTrial(trial, options));
+      result.trials.push_back(AnalyzeTrial(trial, segmentation));
       ticker.Update(result.trials.size());
     }
     ticker.Finish();
+  }
+  TrajectoryShapes shapes;
+  if (trajectory &&
+      std::any_of(result.trials.begin(), result.trials.end(),
+                  [](const TrialAnalysis& t) { return t.used; })) {
+    absl::StatusOr<TrajectoryShapes> fitted =
+        FitTrajectories(recordings, options, &result.trials);
+    if (!fitted.ok()) return fitted.status();
+    shapes = *fitted;
   }
 
   std::map<double, std::vector<const TrialAnalysis*>> by_time;
@@ -167,11 +182,17 @@ absl::StatusOr<CalibrationResult> CalibrateRecordings(
             : std::string(),
         ")"));
   }
-  result.tables.eye_saccade_shape =
-      MeanShape(used, &TrialAnalysis::eye_saccade_fit);
-  result.tables.eye_vor_shape = MeanShape(used, &TrialAnalysis::eye_vor_fit);
-  result.tables.head_movement_shape =
-      MeanShape(used, &TrialAnalysis::head_movement_fit);
+  if (trajectory) {
+    result.tables.eye_saccade_shape = shapes.eye_saccade;
+    result.tables.eye_vor_shape = shapes.eye_vor;
+    result.tables.head_movement_shape = shapes.head_movement;
+  } else {
+    result.tables.eye_saccade_shape =
+        MeanShape(used, &TrialAnalysis::eye_saccade_fit);
+    result.tables.eye_vor_shape = MeanShape(used, &TrialAnalysis::eye_vor_fit);
+    result.tables.head_movement_shape =
+        MeanShape(used, &TrialAnalysis::head_movement_fit);
+  }
   result.tables.table_fps = options.table_fps;
   result.tables.oculomotor_range_deg = options.oculomotor_range_deg;
   if (absl::Status s = ValidateModelTables(result.tables); !s.ok()) {

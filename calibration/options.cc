@@ -6,6 +6,7 @@
 #include "headeye/calibration/options.h"
 
 #include <cmath>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "headeye/model/numbers.h"
@@ -21,7 +22,25 @@ absl::Status Bad(const char* field, const char* range, double got) {
 
 }  // namespace
 
+std::string_view MethodName(CalibrationMethod method) {
+  return method == CalibrationMethod::kPaper ? "paper" : "trajectory";
+}
+
+absl::StatusOr<CalibrationMethod> ParseMethod(std::string_view name) {
+  if (name == "trajectory") return CalibrationMethod::kTrajectory;
+  if (name == "paper") return CalibrationMethod::kPaper;
+  return absl::InvalidArgumentError(
+      absl::StrCat("calibration option method must be trajectory or paper; "
+                   "got '",
+                   std::string(name), "'"));
+}
+
 absl::Status ValidateCalibrationOptions(const CalibrationOptions& o) {
+  if (o.method != CalibrationMethod::kTrajectory &&
+      o.method != CalibrationMethod::kPaper) {
+    return Bad("method", "trajectory or paper (as an enum value)",
+               static_cast<int>(o.method));
+  }
   if (!std::isfinite(o.image_width_px) || !(o.image_width_px > 0)) {
     return Bad("image_width_px", "a finite number > 0 (pixels)",
                o.image_width_px);
@@ -55,6 +74,10 @@ absl::Status ValidateCalibrationOptions(const CalibrationOptions& o) {
   };
   for (const auto& r : runs) {
     if (r.value < 1) return Bad(r.field, "an integer >= 1", r.value);
+  }
+  if (o.bootstrap_replicates < 0 || o.bootstrap_replicates > 1000) {
+    return Bad("bootstrap_replicates", "an integer in [0, 1000]",
+               o.bootstrap_replicates);
   }
   if (!std::isfinite(o.table_fps) || !(o.table_fps > 0)) {
     return Bad("table_fps", "a finite number > 0 (Hz)", o.table_fps);

@@ -38,6 +38,8 @@ ABSL_FLAG(int, head_reverse_min_run_samples, 1,
           "calibration option head_reverse_min_run_samples");
 ABSL_FLAG(bool, boundary_before_run, false,
           "calibration option boundary_before_run");
+ABSL_FLAG(std::string, method, "trajectory",
+          "calibration option method: trajectory or paper");
 ABSL_FLAG(std::string, recordings, "",
           "write the recordings here and calibrate from the files");
 ABSL_FLAG(std::string, report, "", "write the calibration report here");
@@ -67,6 +69,16 @@ int Run() {
   options.head_reverse_min_run_samples =
       absl::GetFlag(FLAGS_head_reverse_min_run_samples);
   options.boundary_before_run = absl::GetFlag(FLAGS_boundary_before_run);
+  options.bootstrap_replicates = 0;
+  if (absl::StatusOr<cal::CalibrationMethod> method =
+          cal::ParseMethod(absl::GetFlag(FLAGS_method));
+      method.ok()) {
+    options.method = *method;
+  } else {
+    std::fprintf(stderr, "--method: %s\n",
+                 std::string(method.status().message()).c_str());
+    return 2;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<cal::CalibrationResult> result;

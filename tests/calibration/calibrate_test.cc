@@ -208,8 +208,12 @@ TEST(Calibrate, MeansLinesAndShapesFollowFromTheTrials) {
   SimulationOptions o = Protocol({0.5, 1.5});
   o.parameter_variation = 0.1;  // So that trials at one angle differ.
   o.sets = 2;
+  // Table 3 as the trials' averages is the paper's method; the trajectory
+  // method fits one shape for all trials (trajectory_test.cc).
+  CalibrationOptions paper;
+  paper.method = CalibrationMethod::kPaper;
   absl::StatusOr<CalibrationResult> r =
-      CalibrateRecordings(Simulated(o), CalibrationOptions());
+      CalibrateRecordings(Simulated(o), paper);
   ASSERT_TRUE(r.ok()) << r.status();
   ASSERT_EQ(r->display_times.size(), 2u);
   for (const DisplayTimeSummary& d : r->display_times) {

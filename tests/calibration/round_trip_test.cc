@@ -44,6 +44,13 @@ struct Tolerances {
   double final_gaze_deg;
 };
 
+// The paper's rules: the figures the method gives on its own model.
+CalibrationOptions PaperMethod() {
+  CalibrationOptions o;
+  o.method = CalibrationMethod::kPaper;
+  return o;
+}
+
 SimulationOptions ReducedProtocol() {
   SimulationOptions o;
   o.subjects = 9;
@@ -118,7 +125,7 @@ constexpr int kAllButZero = 9 * 4 * 18;
 TEST(RoundTrip, NoiseFreePaperRules) {
   // Measured: line 0.27 0.16 4.74 18.66 6.10 0.24 2.00 0.27; shape 0.917
   // 1.329 0.063 0.181 0.132 0.046; clips 0.53 19.46 19.81, final 13.15.
-  ExpectRoundTrip(ReducedProtocol(), CalibrationOptions(),
+  ExpectRoundTrip(ReducedProtocol(), PaperMethod(),
                   {{0.35, 0.2, 6.0, 23.0, 7.5, 0.3, 2.5, 0.35},
                    {1.15, 1.65, 0.08, 0.23, 0.17, 0.06},
                    0.7,
@@ -131,7 +138,7 @@ TEST(RoundTrip, NoiseFreePaperRules) {
 TEST(RoundTrip, NoiseFreeBoundaryBeforeRun) {
   // Measured: line 0.27 0.16 4.74 2.28 2.55 0.09 2.00 0.36; shape 0.032
   // 0.040 0.062 0.098 0.154 0.023; clips 0.36 11.08 11.08, final 0.86.
-  CalibrationOptions options;
+  CalibrationOptions options = PaperMethod();
   options.boundary_before_run = true;
   ExpectRoundTrip(ReducedProtocol(), options,
                   {{0.35, 0.2, 6.0, 2.9, 3.2, 0.12, 2.5, 0.45},
@@ -147,7 +154,7 @@ TEST(RoundTrip, NoisyPaperRules) {
   // Measured: line 0.39 0.35 4.68 19.04 6.29 0.28 2.89 1.05; shape 0.916
   // 1.326 0.052 0.191 0.215 0.065; clips 2.15 19.78 20.04, final 13.59;
   // 623 trials used.
-  ExpectRoundTrip(Noisy(), CalibrationOptions(),
+  ExpectRoundTrip(Noisy(), PaperMethod(),
                   {{0.5, 0.45, 5.9, 23.8, 7.9, 0.35, 3.6, 1.35},
                    {1.15, 1.66, 0.065, 0.24, 0.27, 0.085},
                    2.7,
@@ -160,7 +167,7 @@ TEST(RoundTrip, NoisyPaperRules) {
 TEST(RoundTrip, NoisyBoundaryBeforeRun) {
   // Measured: line 0.45 0.35 4.68 2.72 2.67 0.39 2.89 0.59; shape 0.038
   // 0.057 0.061 0.102 0.246 0.044; clips 1.84 10.67 10.67, final 0.94.
-  CalibrationOptions options;
+  CalibrationOptions options = PaperMethod();
   options.boundary_before_run = true;
   ExpectRoundTrip(Noisy(), options,
                   {{0.57, 0.45, 5.9, 3.4, 3.35, 0.5, 3.6, 0.75},

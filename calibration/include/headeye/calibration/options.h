@@ -8,14 +8,41 @@
 #ifndef HEADEYE_CALIBRATION_OPTIONS_H_
 #define HEADEYE_CALIBRATION_OPTIONS_H_
 
+#include <cstdint>
+#include <string_view>
+
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace headeye::calibration {
+
+// How a trial's parameters are measured.
+enum class CalibrationMethod {
+  // The default: the paper's segmentation (with boundary_before_run) only
+  // starts a least-squares fit of the model's own curves to every valid
+  // sample of the trial's eye and head trajectories: per trial the
+  // latencies, durations and angles, and shared by all trials the six shape
+  // constants. Unbiased for recordings that follow the model's shapes
+  // (docs/calibration.md measures it).
+  kTrajectory,
+  // The paper's section 4 literally: each parameter read off the boundary
+  // samples the segmentation rules find, each part's shape fitted on its
+  // own, shapes averaged over the trials.
+  kPaper,
+};
+
+// "trajectory" or "paper".
+std::string_view MethodName(CalibrationMethod method);
+// The method named `name` ("trajectory" or "paper"); INVALID_ARGUMENT
+// naming the allowed values otherwise.
+absl::StatusOr<CalibrationMethod> ParseMethod(std::string_view name);
 
 // Run lengths count the recording's own samples (the eye tracker's for the
 // eye rules, the motion capture's for the head rules); a sample's change is
 // its angle minus the previous sample's, degrees.
 struct CalibrationOptions {
+  CalibrationMethod method = CalibrationMethod::kTrajectory;
+
   // Equation (1): theta = atan(p * tan(phi / 2) / (w / 2)).
   double image_width_px = 640.0;     // w, pixels, finite, > 0.
   double angle_of_view_deg = 121.0;  // phi, degrees, in (0, 180).
@@ -50,9 +77,23 @@ struct CalibrationOptions {
   // saccade; docs/calibration.md measures both on the paper's model.
   bool boundary_before_run = false;
 
-  // Equation (4)'s fit: Ceres' Levenberg-Marquardt iteration limit per
-  // moving part.
+  // The paper's method reads the boundaries as above; the trajectory method
+  // always starts from the sample-before-run boundaries and ignores this.
+  //
+  // Equation (4)'s fit (paper) or the trajectory fit: Ceres'
+  // Levenberg-Marquardt iteration limit per problem.
   int fit_max_iterations = 200;  // >= 1.
+
+  // The parametric bootstrap of the report: this many sets of recordings
+  // simulated from the fitted model itself (the recordings' protocol, rates
+  // and estimated noise) and calibrated again with the same options, to
+  // measure each table entry's bias and spread. 0 turns it off. In
+  // [0, 1000]. Off here, so that a program pays for it only when asked;
+  // `headeye calibrate` asks for 10 unless told otherwise.
+  int bootstrap_replicates = 0;
+  // Seed of the bootstrap's simulations; the same seed gives the same
+  // figures.
+  uint64_t bootstrap_seed = 1;
 
   // The tables' duration unit: durations are written in frames at this
   // rate, Hz (the paper's 30 fps), finite, > 0.
