@@ -11,6 +11,7 @@ endif()
 
 add_library(headeye_calibration
   analysis.cc
+  bootstrap.cc
   calibrate.cc
   compare.cc
   csv.cc

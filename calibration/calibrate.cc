@@ -199,6 +199,12 @@ absl::StatusOr<CalibrationResult> CalibrateRecordings(
     return absl::InternalError(absl::StrCat(
         "calibration produced tables the model rejects: ", s.message()));
   }
+  if (options.bootstrap_replicates > 0) {
+    absl::StatusOr<BootstrapSummary> bootstrap =
+        Bootstrap(recordings, result, options, progress);
+    if (!bootstrap.ok()) return bootstrap.status();
+    result.bootstrap = *std::move(bootstrap);
+  }
   return result;
 }
 
@@ -222,7 +228,9 @@ v1::ModelFile CalibratedModelFile(const CalibrationResult& result,
   v1::ModelFile file = ModelTablesToFile(result.tables, name, description);
   v1::ModelFileProvenance* p = file.mutable_provenance();
   p->set_source("calibration");
-  p->set_generator("headeye calibration");
+  p->set_generator(
+      absl::StrCat("headeye calibration, method ",
+                   std::string(MethodName(result.options.method))));
   p->set_recordings_sha256(result.digest.sha256);
   for (const FileDigest& d : result.digest.files) {
     v1::ModelFileDigest* out = p->add_recording_files();

@@ -17,6 +17,8 @@ std::string_view StageName(Stage stage) {
       return "simulating";
     case Stage::kWriting:
       return "writing";
+    case Stage::kBootstrapping:
+      return "bootstrapping";
   }
   return "unknown";
 }

@@ -148,6 +148,75 @@ std::string TablesMarkdown(const ModelTables& tables) {
   return out;
 }
 
+namespace {
+
+std::string BiasCell(double bias, double spread) {
+  return absl::StrFormat("%+.2f ± %.2f", bias, spread);
+}
+
+// The bootstrap's section of the report (BootstrapSummary).
+std::string BootstrapMarkdown(const BootstrapSummary& b) {
+  const SimulationOptions& sim = b.simulation;
+  std::string out = absl::StrCat(
+      "\n### How far to trust each entry: the parametric bootstrap\n\n",
+      b.completed, " of ", b.replicates, " replicates (seed ", b.seed,
+      "): each simulated from this model with the recordings' protocol (",
+      sim.subjects, " subjects x ", sim.sets, " sets x ", sim.angles_deg.size(),
+      " angles x ", sim.display_times_s.size(), " display times), rates (eye ",
+      absl::StrFormat("%.1f", sim.eye_rate_hz), " Hz, head ",
+      absl::StrFormat("%.1f", sim.head_rate_hz),
+      " Hz) and noise as estimated from them (eye ",
+      absl::StrFormat("%.3g", sim.eye_noise_px), " px, markers ",
+      absl::StrFormat("%.3g", sim.marker_noise_m), " m, blinks in ",
+      absl::StrFormat("%.0f", 100.0 * sim.blink_probability),
+      " % of the trials, parameter variation ",
+      absl::StrFormat("%.3g", sim.parameter_variation),
+      "), then calibrated again the same way. Each cell is bias ± spread of "
+      "the recalibrated value minus this model's, frames or degrees: the "
+      "bias is the mean over the replicates at the |X| where it is largest, "
+      "the spread the largest standard deviation over the |X| measured. A "
+      "bias is what the method gets wrong even on its own model; the spread "
+      "is what the recordings' size and noise leave open.\n\n");
+  if (b.completed == 0) {
+    absl::StrAppend(&out, "No replicate completed");
+    if (!b.failures.empty()) absl::StrAppend(&out, ": ", b.failures[0]);
+    absl::StrAppend(&out, ".\n");
+    return out;
+  }
+  const auto table = [&b, &out](const char* header, int first, int last) {
+    absl::StrAppend(&out, header);
+    for (const RowBootstrap& row : b.rows) {
+      absl::StrAppend(&out, "| ", DisplayTimeLabel(row.display_time_s), " |");
+      for (int k = first; k < last; ++k) {
+        absl::StrAppend(&out, " ",
+                        BiasCell(row.bias.*kParameterMembers<double>[k],
+                                 row.spread.*kParameterMembers<double>[k]),
+                        " |");
+      }
+      out.push_back('\n');
+    }
+  };
+  table(
+      "| T (s) | T^E_1 | T^E_2 | T^E_3 | theta^E_2 | theta^E_3 |\n"
+      "|---|---|---|---|---|---|\n",
+      0, 5);
+  table("\n| T (s) | T^H_1 | T^H_2 | theta^H_2 |\n|---|---|---|---|\n", 5, 8);
+  absl::StrAppend(&out,
+                  "\n| a^E_2 | b^E_2 | a^E_3 | b^E_3 | a^H_2 | b^H_2 |\n"
+                  "|---|---|---|---|---|---|\n|");
+  for (int i = 0; i < 6; ++i) {
+    absl::StrAppend(&out, " ", BiasCell(b.shape_bias[i], b.shape_spread[i]),
+                    " |");
+  }
+  out.push_back('\n');
+  for (const std::string& f : b.failures) {
+    absl::StrAppend(&out, "\nLeft out: ", f, "\n");
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string ReportMarkdown(const CalibrationResult& result) {
   std::string out = absl::StrCat(
       "# Calibration report\n\n", result.trials.size(), " trials, ",
@@ -156,7 +225,13 @@ std::string ReportMarkdown(const CalibrationResult& result) {
       result.digest.sha256.empty()
           ? std::string()
           : absl::StrCat(" Recordings SHA-256: ", result.digest.sha256, "."),
-      "\n\n", TablesMarkdown(result.tables),
+      " Method: ", std::string(MethodName(result.options.method)),
+      result.options.method == CalibrationMethod::kTrajectory
+          ? " (the model's curves fitted to every valid sample, one shape "
+            "per part shared by all trials; Table 3 is that fit)"
+          : " (the paper's segmentation rules; Table 3 averages the "
+            "trials' fits)",
+      ".\n\n", TablesMarkdown(result.tables),
       "\n### Trials per display time\n\n"
       "| T (s) | used | left out | angles | in the model |\n"
       "|---|---|---|---|---|\n");
@@ -177,6 +252,9 @@ std::string ReportMarkdown(const CalibrationResult& result) {
     for (const auto& [reason, n] : reasons) {
       absl::StrAppend(&out, "| ", reason, " | ", n, " |\n");
     }
+  }
+  if (result.bootstrap.replicates > 0) {
+    absl::StrAppend(&out, BootstrapMarkdown(result.bootstrap));
   }
   return out;
 }

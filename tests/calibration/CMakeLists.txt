@@ -15,12 +15,14 @@ gtest_discover_tests(headeye_model_file_test
 if(HEADEYE_BUILD_CALIBRATION)
   add_executable(headeye_calibration_test
     analysis_test.cc
+    bootstrap_test.cc
     calibrate_test.cc
     random_test.cc
     recordings_test.cc
     report_test.cc
     round_trip_test.cc
     simulate_test.cc
+    trajectory_test.cc
   )
   target_link_libraries(headeye_calibration_test PRIVATE headeye::calibration
     headeye_test_support PkgConfig::CAIRO GTest::gtest_main)

@@ -20,6 +20,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "headeye/calibration/analysis.h"
+#include "headeye/calibration/bootstrap.h"
 #include "headeye/calibration/options.h"
 #include "headeye/calibration/progress.h"
 #include "headeye/calibration/recordings.h"
@@ -62,13 +63,19 @@ struct CalibrationResult {
   CalibrationOptions options;  // As used.
   // The recordings' digest; empty sha256 for CalibrateRecordings.
   RecordingsDigest digest;
+  // The parametric bootstrap, when options.bootstrap_replicates > 0
+  // (bootstrap.h); replicates == 0 otherwise.
+  BootstrapSummary bootstrap;
 };
 
 // Analyses `recordings` and builds the model. INVALID_ARGUMENT for bad
 // options (naming the option); FAILED_PRECONDITION when no display time
 // yields a row (e.g. every trial left out: the message counts the reasons).
 // Trials that cannot be used do not make the call fail: they are in
-// result.trials with their reasons. Reports Stage::kAnalysing progress.
+// result.trials with their reasons. Reports Stage::kAnalysing progress,
+// then, with options.bootstrap_replicates > 0, runs Bootstrap into
+// result.bootstrap (Stage::kBootstrapping), which takes about that many
+// times as long again.
 absl::StatusOr<CalibrationResult> CalibrateRecordings(
     const Recordings& recordings, const CalibrationOptions& options,
     const ProgressFn& progress = {});

@@ -14,13 +14,14 @@
 namespace headeye::calibration {
 
 enum class Stage {
-  kReading,     // Reading and parsing the CSV files; units are bytes.
-  kAnalysing,   // Segmenting and fitting trials; units are trials.
-  kSimulating,  // Generating simulated trials; units are trials.
-  kWriting,     // Writing CSV files; units are trials.
+  kReading,        // Reading and parsing the CSV files; units are bytes.
+  kAnalysing,      // Segmenting and fitting trials; units are trials.
+  kSimulating,     // Generating simulated trials; units are trials.
+  kWriting,        // Writing CSV files; units are trials.
+  kBootstrapping,  // The report's bootstrap; units are replicates.
 };
 
-// "reading", "analysing", "simulating", "writing".
+// "reading", "analysing", "simulating", "writing", "bootstrapping".
 std::string_view StageName(Stage stage);
 
 struct Progress {
