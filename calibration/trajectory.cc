@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "ceres/ceres.h"
+#include "headeye/model/numbers.h"
 
 namespace headeye::calibration {
 namespace {
@@ -124,6 +125,10 @@ struct TrialFit {
   // Bounds of the saccade's start, seconds.
   double saccade_earliest_s = 0.0;
   double saccade_latest_s = 0.0;
+  // The longest a part may last, seconds: the span of the signal's samples
+  // (a part longer than the recording is not measured by it).
+  double eye_span_s = 0.0;
+  double head_span_s = 0.0;
   double head_params[kHeadBlock] = {};
 };
 
@@ -143,17 +148,20 @@ ceres::CostFunction* HeadCost(const Samples& s) {
 constexpr double kMinLeadS = 1e-6;
 
 void BoundEye(ceres::Problem* problem, double* p, double earliest,
-              double latest) {
+              double latest, double span) {
   problem->SetParameterLowerBound(p, 0, std::log(kMinLeadS));
   problem->SetParameterUpperBound(
       p, 0, std::log(std::max(latest - earliest, 2.0 * kMinLeadS)));
   problem->SetParameterLowerBound(p, 1, kMinDurationS);
   problem->SetParameterLowerBound(p, 2, kMinDurationS);
+  problem->SetParameterUpperBound(p, 1, std::max(span, 2 * kMinDurationS));
+  problem->SetParameterUpperBound(p, 2, std::max(span, 2 * kMinDurationS));
 }
 
-void BoundHead(ceres::Problem* problem, double* p) {
+void BoundHead(ceres::Problem* problem, double* p, double span) {
   problem->SetParameterLowerBound(p, 0, 0.0);
   problem->SetParameterLowerBound(p, 1, kMinDurationS);
+  problem->SetParameterUpperBound(p, 1, std::max(span, 2 * kMinDurationS));
 }
 
 absl::Status Solve(const ceres::Solver::Options& options,
@@ -182,9 +190,10 @@ absl::Status FitEach(std::vector<TrialFit>& fits, bool eye, double* shape,
                              nullptr, p, shape);
     problem.SetParameterBlockConstant(shape);
     if (eye) {
-      BoundEye(&problem, p, f.saccade_earliest_s, f.saccade_latest_s);
+      BoundEye(&problem, p, f.saccade_earliest_s, f.saccade_latest_s,
+               f.eye_span_s);
     } else {
-      BoundHead(&problem, p);
+      BoundHead(&problem, p, f.head_span_s);
     }
     double cost = 0.0;
     if (absl::Status st = Solve(SolverOptions(max_iterations, false), &problem,
@@ -213,9 +222,10 @@ absl::Status FitShared(std::vector<TrialFit>& fits, bool eye, double* shape,
     problem.AddResidualBlock(eye ? EyeCost(s, f.saccade_latest_s) : HeadCost(s),
                              nullptr, p, shape);
     if (eye) {
-      BoundEye(&problem, p, f.saccade_earliest_s, f.saccade_latest_s);
+      BoundEye(&problem, p, f.saccade_earliest_s, f.saccade_latest_s,
+               f.eye_span_s);
     } else {
-      BoundHead(&problem, p);
+      BoundHead(&problem, p, f.head_span_s);
     }
     ordering->AddElementToGroup(p, 0);
     residuals += s.time_s.size();
@@ -319,6 +329,9 @@ absl::StatusOr<TrajectoryShapes> FitTrajectories(
     f.head.time_s = head->time_s;
     f.head.angle_deg = head->angle_deg;
     for (double& a : f.head.angle_deg) a *= s;
+    f.eye_span_s =
+        f.eye.time_s.empty() ? 0.0 : f.eye.time_s.back() - f.eye.time_s.front();
+    f.head_span_s = f.head.time_s.back() - f.head.time_s.front();
 
     // The saccade starts after the last still sample t_E2 and by the next
     // valid sample, which has moved. The paper's saccade jumps by a third
@@ -395,6 +408,22 @@ absl::StatusOr<TrajectoryShapes> FitTrajectories(
     double e[kEyeBlock];
     std::copy(f.eye_params, f.eye_params + kEyeBlock, e);
     e[0] = SaccadeStart(f.saccade_latest_s, f.eye_params[0]);
+    // A part that ends after the last sample was not seen to end: its
+    // duration and angle are guesses, which the tables must not average.
+    const double eye_end = e[0] + e[1] + e[2];
+    const double head_end = h[0] + h[1];
+    if (eye_end > f.eye.time_s.back() || head_end > f.head.time_s.back()) {
+      const bool eye = eye_end > f.eye.time_s.back();
+      t.used = false;
+      t.reason_kind = eye ? "VOR fit" : "head movement fit";
+      t.reason = absl::StrCat(
+          t.reason_kind, ": the fitted ", eye ? "VOR" : "head movement",
+          " ends at t = ", FormatShortest(eye ? eye_end : head_end),
+          " s, after the last ", eye ? "valid eye" : "head", " sample (t = ",
+          FormatShortest(eye ? f.eye.time_s.back() : f.head.time_s.back()),
+          " s): the recording does not show where it ends");
+      continue;
+    }
     t.t_e2_s = e[0];
     t.t_e3_s = e[0] + e[1];
     t.t_e4_s = e[0] + e[1] + e[2];

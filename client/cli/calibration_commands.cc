@@ -6,8 +6,10 @@
 
 #include "client/cli/calibration_commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <variant>
@@ -18,6 +20,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
 #include "absl/strings/str_split.h"
@@ -61,6 +64,8 @@ const std::vector<Option<CalibrationOptions>>& CalibrateOptions() {
       {"head-reverse-min-run-samples", &O::head_reverse_min_run_samples},
       {"boundary-before-run", &O::boundary_before_run},
       {"fit-max-iterations", &O::fit_max_iterations},
+      {"bootstrap-replicates", &O::bootstrap_replicates},
+      {"bootstrap-seed", &O::bootstrap_seed},
       {"table-fps", &O::table_fps},
       {"oculomotor-range-deg", &O::oculomotor_range_deg},
   };
@@ -205,8 +210,10 @@ class ProgressPrinter {
 
   void operator()(const Progress& p) {
     const std::string stage(calibration::StageName(p.stage));
-    const char* unit =
-        p.stage == calibration::Stage::kReading ? "bytes" : "trials";
+    const char* unit = p.stage == calibration::Stage::kReading ? "bytes"
+                       : p.stage == calibration::Stage::kBootstrapping
+                           ? "replicates"
+                           : "trials";
     if (bar_) {
       constexpr int kWidth = 30;
       const double fraction =
@@ -252,8 +259,18 @@ absl::Status Calibrate(const CliOptions& cli, std::ostream& out,
         "--out: required (the model file to write, e.g. MODEL.json)");
   }
   CalibrationOptions options;
+  options.bootstrap_replicates = calibration::kReportBootstrapReplicates;
+  // --method is the one option that is a name rather than a number.
+  std::map<std::string, std::string> tuning = cli.tuning;
+  if (const auto method = tuning.find("method"); method != tuning.end()) {
+    absl::StatusOr<calibration::CalibrationMethod> parsed =
+        calibration::ParseMethod(method->second);
+    if (!parsed.ok()) return LedByFlag(parsed.status());
+    options.method = *parsed;
+    tuning.erase(method);
+  }
   if (absl::Status s =
-          ApplyAll(CalibrateOptions(), cli.tuning, "calibrate", &options);
+          ApplyAll(CalibrateOptions(), tuning, "calibrate", &options);
       !s.ok()) {
     return s;
   }
@@ -295,6 +312,31 @@ absl::Status Calibrate(const CliOptions& cli, std::ostream& out,
       << " left out";
   if (!cli.report.empty()) out << "; report in " << cli.report;
   out << "\n";
+  const calibration::BootstrapSummary& b = result->bootstrap;
+  if (b.replicates > 0) {
+    // The largest |bias| and spread over every row and parameter, by unit;
+    // each entry's figures are in the report.
+    double bias[2] = {0, 0}, spread[2] = {0, 0};
+    for (const calibration::RowBootstrap& row : b.rows) {
+      for (int k = 0; k < kParameterCount; ++k) {
+        const int angle = (k == 3 || k == 4 || k == 7) ? 1 : 0;
+        bias[angle] = std::max(
+            bias[angle], std::fabs(row.bias.*kParameterMembers<double>[k]));
+        spread[angle] =
+            std::max(spread[angle], row.spread.*kParameterMembers<double>[k]);
+      }
+    }
+    out << "bootstrap (" << calibration::MethodName(options.method)
+        << " method, " << b.completed << " of " << b.replicates
+        << " replicates, seed " << b.seed << "): largest |bias| "
+        << absl::StrFormat("%.2f", bias[0]) << " frames, "
+        << absl::StrFormat("%.2f", bias[1]) << " deg; largest spread "
+        << absl::StrFormat("%.2f", spread[0]) << " frames, "
+        << absl::StrFormat("%.2f", spread[1]) << " deg"
+        << (cli.report.empty() ? " (--report lists every entry)"
+                               : " (every entry in the report's tables.md)")
+        << "\n";
+  }
   out.flush();
   return absl::OkStatus();
 }

@@ -175,6 +175,14 @@ ABSL_FLAG(std::optional<std::string>, table_fps, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, oculomotor_range_deg, std::nullopt,
           "calibrate: the oculomotor range written into the model (recordings "
           "do not measure it), degrees, > 0; default 50.");
+ABSL_FLAG(std::optional<std::string>, method, std::nullopt,
+          "calibrate: trajectory (the default: the model's curves fitted to "
+          "every sample) or paper (the paper's segmentation rules).");
+ABSL_FLAG(std::optional<std::string>, bootstrap_replicates, std::nullopt,
+          "calibrate: replicates of the report's parametric bootstrap, "
+          "[0, 1000], 0 for none; default 10.");
+ABSL_FLAG(std::optional<std::string>, bootstrap_seed, std::nullopt,
+          "calibrate: seed of the bootstrap's simulations; default 1.");
 ABSL_FLAG(std::optional<std::string>, seed, std::nullopt,
           "A random seed, a whole number in [0, 2^64 - 1]. synth, script: "
           "the blinks' seed (the same script and seed give the same frames "
@@ -253,6 +261,9 @@ const TuningFlag kTuningFlags[] = {
     {"fit_max_iterations", &FLAGS_fit_max_iterations},
     {"table_fps", &FLAGS_table_fps},
     {"oculomotor_range_deg", &FLAGS_oculomotor_range_deg},
+    {"method", &FLAGS_method},
+    {"bootstrap_replicates", &FLAGS_bootstrap_replicates},
+    {"bootstrap_seed", &FLAGS_bootstrap_seed},
     {"seed", &FLAGS_seed},
     {"subjects", &FLAGS_subjects},
     {"sets", &FLAGS_sets},

@@ -37,6 +37,10 @@ std::string_view MethodName(CalibrationMethod method);
 // naming the allowed values otherwise.
 absl::StatusOr<CalibrationMethod> ParseMethod(std::string_view name);
 
+// The bootstrap replicates `headeye calibrate` runs by default: enough for
+// a first spread, about ten calibrations' time.
+inline constexpr int kReportBootstrapReplicates = 10;
+
 // Run lengths count the recording's own samples (the eye tracker's for the
 // eye rules, the motion capture's for the head rules); a sample's change is
 // its angle minus the previous sample's, degrees.
@@ -89,7 +93,8 @@ struct CalibrationOptions {
   // and estimated noise) and calibrated again with the same options, to
   // measure each table entry's bias and spread. 0 turns it off. In
   // [0, 1000]. Off here, so that a program pays for it only when asked;
-  // `headeye calibrate` asks for 10 unless told otherwise.
+  // `headeye calibrate` asks for kReportBootstrapReplicates unless told
+  // otherwise.
   int bootstrap_replicates = 0;
   // Seed of the bootstrap's simulations; the same seed gives the same
   // figures.
