@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "headeye/calibration/calibrate.h"
@@ -163,6 +164,51 @@ TEST(Trajectory, NoisyRecordingsGiveThePapersModelBack) {
               0.05);
   EXPECT_NEAR(r.tables.head_movement_shape.b, paper.head_movement_shape.b,
               0.05);
+}
+
+// A recording that stops before the VOR has ended: the paper's fixation
+// rule still fires (the VOR's last fifth is nearly still), but the fitted
+// VOR ends after the last sample, so the trial is left out, saying why.
+TEST(Trajectory, PartEndingAfterTheRecordingIsLeftOutWithTheReason) {
+  SimulationOptions sim;
+  sim.subjects = 1;
+  sim.sets = 1;
+  sim.angles_deg = {50};
+  sim.display_times_s = {2.0};
+  absl::StatusOr<Recordings> recordings = Simulate(DefaultModelTables(), sim);
+  ASSERT_TRUE(recordings.ok());
+  const ParameterSet<double> p =
+      EvaluateParameters(DefaultModelTables(), 50, 2.0);
+  const double fps = DefaultModelTables().table_fps;
+  const double cut =
+      (p.eye_latency + p.eye_saccade_duration + 0.9 * p.eye_vor_duration) / fps;
+  std::vector<EyeSample>& eye = recordings->trials[0].eye;
+  eye.erase(
+      std::remove_if(eye.begin(), eye.end(),
+                     [cut](const EyeSample& e) { return e.time_s > cut; }),
+      eye.end());
+  CalibrationOptions options;
+  options.boundary_before_run = true;
+  std::vector<TrialAnalysis> trials = {
+      AnalyzeTrial(recordings->trials[0], options)};
+  ASSERT_TRUE(trials[0].used) << trials[0].reason;
+  absl::StatusOr<TrajectoryShapes> shapes =
+      FitTrajectories(*recordings, options, &trials);
+  ASSERT_TRUE(shapes.ok()) << shapes.status();
+  EXPECT_FALSE(trials[0].used);
+  EXPECT_EQ(trials[0].reason_kind, "VOR fit");
+  EXPECT_NE(trials[0].reason.find("after the last valid eye sample"),
+            std::string::npos)
+      << trials[0].reason;
+
+  // The whole recording is used, and its parameters are the model's.
+  absl::StatusOr<Recordings> whole = Simulate(DefaultModelTables(), sim);
+  ASSERT_TRUE(whole.ok());
+  trials = {AnalyzeTrial(whole->trials[0], options)};
+  ASSERT_TRUE(FitTrajectories(*whole, options, &trials).ok());
+  ASSERT_TRUE(trials[0].used) << trials[0].reason;
+  EXPECT_NEAR(trials[0].parameters.eye_vor_duration, p.eye_vor_duration, 0.3);
+  EXPECT_NEAR(trials[0].parameters.eye_saccade_angle, p.eye_saccade_angle, 0.3);
 }
 
 TEST(Trajectory, PapersMethodIsSelectableAndKeepsItsFigures) {
