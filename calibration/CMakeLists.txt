@@ -11,6 +11,7 @@ endif()
 
 add_library(headeye_calibration
   analysis.cc
+  bootstrap.cc
   calibrate.cc
   compare.cc
   csv.cc
@@ -21,6 +22,7 @@ add_library(headeye_calibration
   recordings.cc
   report.cc
   simulate.cc
+  trajectory.cc
 )
 add_library(headeye::calibration ALIAS headeye_calibration)
 set_target_properties(headeye_calibration PROPERTIES EXPORT_NAME calibration)
