@@ -1,0 +1,68 @@
+# headeye::c: the C API (include/headeye/c/headeye.h) as the shared library
+# libheadeye_c, for engines and languages that load a C library (Unity
+# through bindings/csharp). The model, the wire conversions and the model
+# file reader are built into it and hidden: it exports only the headeye_*
+# functions, so it cannot clash with another copy of them (or of protobuf's
+# generated code) in the process.
+#
+# The project's static libraries are built as position-dependent code for
+# its executables (where position-independent code would stop the compiler
+# inlining their exported functions). A shared library needs
+# position-independent code, so the sources of the libraries it contains
+# are compiled a second time here, each with its own library's include
+# directories, definitions and options, into object libraries linked only
+# into libheadeye_c.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)
+
+set(headeye_c_objects)
+foreach(library IN ITEMS headeye_model headeye_proto headeye_model_file_proto
+                         headeye_wire headeye_model_file)
+  get_target_property(sources ${library} SOURCES)
+  get_target_property(source_dir ${library} SOURCE_DIR)
+  list(TRANSFORM sources PREPEND ${source_dir}/ REGEX "^[^/]")
+  set(objects headeye_c_${library}_pic)
+  add_library(${objects} OBJECT ${sources})
+  set_target_properties(${objects} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(${objects} SYSTEM PRIVATE
+    $<TARGET_PROPERTY:${library},INCLUDE_DIRECTORIES>)
+  target_compile_definitions(${objects} PRIVATE
+    $<TARGET_PROPERTY:${library},COMPILE_DEFINITIONS>)
+  target_compile_options(${objects} PRIVATE
+    $<TARGET_PROPERTY:${library},COMPILE_OPTIONS>)
+  # The generated protobuf sources come from custom commands of proto/.
+  add_dependencies(${objects} headeye_proto headeye_model_file_proto)
+  list(APPEND headeye_c_objects $<TARGET_OBJECTS:${objects}>)
+endforeach()
+
+add_library(headeye_c SHARED headeye_c.cc ${headeye_c_objects})
+add_library(headeye::c ALIAS headeye_c)
+set_target_properties(headeye_c PROPERTIES
+  EXPORT_NAME c
+  OUTPUT_NAME headeye_c
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(headeye_c PRIVATE HEADEYE_C_BUILDING)
+target_include_directories(headeye_c
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${PROJECT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/model/include)
+target_include_directories(headeye_c SYSTEM PRIVATE ${PROJECT_BINARY_DIR}/proto/gen)
+add_dependencies(headeye_c headeye_proto headeye_model_file_proto)
+target_link_libraries(headeye_c PRIVATE protobuf::libprotobuf gRPC::grpc++
+  OpenSSL::Crypto absl::status absl::statusor absl::strings absl::cord
+  absl::span)
+target_link_options(headeye_c PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map
+  -Wl,--no-undefined)
+set_property(TARGET headeye_c APPEND PROPERTY LINK_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map)
