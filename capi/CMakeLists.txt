@@ -2,8 +2,11 @@
 # libheadeye_c, for engines and languages that load a C library (Unity
 # through bindings/csharp). The model, the wire conversions and the model
 # file reader are built into it and hidden: it exports only the headeye_*
-# functions, so it cannot clash with another copy of them (or of protobuf's
-# generated code) in the process.
+# functions, so its copies cannot clash with the C++ libraries' symbols.
+# One limit remains: protobuf keeps one registry of generated messages per
+# process and aborts when a .proto file registers twice, so a process that
+# links headeye's protobuf libraries (headeye::proto, model_file, client)
+# must not also load libheadeye_c (use the C++ API there).
 #
 # The project's static libraries are built as position-dependent code for
 # its executables (where position-independent code would stop the compiler
@@ -62,7 +65,11 @@ target_link_libraries(headeye_c PRIVATE protobuf::libprotobuf gRPC::grpc++
   OpenSSL::Crypto absl::status absl::statusor absl::strings absl::cord
   absl::span)
 target_link_options(headeye_c PRIVATE
-  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map
-  -Wl,--no-undefined)
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map)
+# Every symbol resolved at link time, except in sanitizer builds, whose
+# runtime the executable brings.
+if(NOT HEADEYE_SANITIZE AND NOT HEADEYE_BUILD_FUZZERS)
+  target_link_options(headeye_c PRIVATE -Wl,--no-undefined)
+endif()
 set_property(TARGET headeye_c APPEND PROPERTY LINK_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map)

@@ -87,8 +87,11 @@ std::string JsonParseError(const std::string& message) {
   if (!parent.empty()) {
     return absl::StrCat(parent, ": ", message.substr(rest));
   }
+  // Protobuf follows a syntax error with the text around it on further
+  // lines; the first line says what is wrong.
   return absl::StrCat(
-      "script_json: not a headeye.v1.GazeScript in proto3 JSON: ", message);
+      "script_json: not a headeye.v1.GazeScript in proto3 JSON: ",
+      message.substr(0, message.find('\n')));
 }
 
 // The model's validation message with its field path first (the model's
