@@ -9,8 +9,9 @@
 #   export       headeye::export             model; nlohmann_json
 #   plot         headeye::plot               model; cairo (pkg-config)
 #   calibration  headeye::calibration        model, model_file; Ceres, cairo
+#   c            headeye::c (libheadeye_c)   model, proto
 #
-# client, export, plot and calibration exist when they were built. The
+# client, export, plot, calibration and c exist when they were built. The
 # .proto files go to share/headeye/proto for users who generate their own
 # stubs in other languages; the Python client, its stubs and their
 # generator to share/headeye/python; the reference plan evaluator
@@ -66,6 +67,13 @@ if(HEADEYE_BUILD_PLOT)
   headeye_install_component(plot headeye_plot)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/plot/include/headeye
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+endif()
+if(HEADEYE_BUILD_C_API)
+  headeye_install_component(c headeye_c)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/capi/include/headeye
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  install(FILES ${PROJECT_SOURCE_DIR}/bindings/csharp/Headeye.cs
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/headeye/csharp)
 endif()
 if(HEADEYE_BUILD_CALIBRATION)
   headeye_install_component(calibration headeye_calibration)

@@ -48,6 +48,8 @@ test_packages=(
   # Prometheus parser for the metrics test, clang and libFuzzer for
   # scripts/fuzz.sh; clang-format for scripts/check-format.sh.
   openssl python3-prometheus-client clang-14 libclang-rt-14-dev clang-format
+  # The C# binding's test (bindings/csharp): the Mono compiler and runtime.
+  mono-mcs mono-runtime
 )
 packages=("${main_packages[@]}")
 [ "$profile" = all ] && packages+=("${test_packages[@]}")

@@ -8,6 +8,7 @@
 #   CONSUMERS_DIR/model_consumer  the model component only, with Protobuf,
 #                                 gRPC and OpenSSL made unfindable; it runs
 #                                 a Clip in-process;
+#   CONSUMERS_DIR/c_consumer      the C API (component c) from C99;
 #   CONSUMERS_DIR/consumer        every library; it runs against a
 #                                 headeye-server on a free loopback port;
 # and checks that an unknown component fails find_package, naming it, that
@@ -42,6 +43,7 @@ for f in include/headeye/model/clip.h include/headeye/client/client.h \
          share/headeye/python/headeye_client.py share/headeye/python/generate_stubs.sh \
          share/headeye/python/headeye/v1/headeye_pb2.py \
          share/headeye/python/headeye/v1/headeye_pb2_grpc.py \
+         include/headeye/c/headeye.h share/headeye/csharp/Headeye.cs \
          bin/headeye bin/headeye-server; do
   [ -e "$work/prefix/$f" ] || { echo "consumer_test: not installed: $f"; exit 1; }
 done
@@ -87,6 +89,12 @@ fi
 out=$("$work/model_consumer-build/headeye_model_consumer")
 [ "$out" = "frames 121 gaze_end 54.12" ] ||
   { echo "consumer_test: the model-only consumer printed '$out'"; exit 1; }
+
+step "the C API alone: find_package(headeye COMPONENTS c) in a C project"
+build c_consumer
+out=$("$work/c_consumer-build/headeye_c_consumer")
+[ "$out" = "frames 121 gaze_end 54.12" ] ||
+  { echo "consumer_test: the C consumer printed '$out'"; exit 1; }
 
 step "an unknown component fails find_package, naming it"
 mkdir -p "$work/unknown"
