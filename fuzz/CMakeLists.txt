@@ -14,6 +14,9 @@ headeye_fuzzer(headeye_tables_fuzzer tables_fuzzer.cc headeye::model)
 headeye_fuzzer(headeye_script_fuzzer script_fuzzer.cc headeye::wire headeye::model)
 headeye_fuzzer(headeye_model_file_fuzzer model_file_fuzzer.cc
   headeye::model_file headeye::model)
+if(HEADEYE_BUILD_C_API)
+  headeye_fuzzer(headeye_capi_fuzzer capi_fuzzer.cc headeye::c headeye::model)
+endif()
 if(HEADEYE_BUILD_CALIBRATION)
   # The parser is in the calibration library, which links Ceres and cairo
   # (uninstrumented; the parser does not reach them).
