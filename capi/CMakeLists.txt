@@ -19,9 +19,47 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED)
 
+# _headeye_c_collect(<target>): appends <target> and the project's static
+# libraries it links, transitively, to headeye_c_libraries, and everything
+# else they link (imported targets, system libraries) to headeye_c_external,
+# so that a library added to the model or the wire is picked up here too.
+set(headeye_c_libraries)
+set(headeye_c_external)
+function(_headeye_c_collect target)
+  get_target_property(aliased ${target} ALIASED_TARGET)
+  if(aliased)
+    set(target ${aliased})
+  endif()
+  if(target IN_LIST headeye_c_libraries)
+    return()
+  endif()
+  list(APPEND headeye_c_libraries ${target})
+  get_target_property(links ${target} LINK_LIBRARIES)
+  foreach(item IN LISTS links)
+    if(item MATCHES "^\\$<LINK_ONLY:(.*)>$")
+      set(item ${CMAKE_MATCH_1})
+    endif()
+    if(TARGET ${item})
+      get_target_property(imported ${item} IMPORTED)
+      get_target_property(type ${item} TYPE)
+      if(NOT imported AND type STREQUAL "STATIC_LIBRARY")
+        _headeye_c_collect(${item})
+        continue()
+      endif()
+    endif()
+    if(item AND NOT item MATCHES "^\\$<")
+      list(APPEND headeye_c_external ${item})
+    endif()
+  endforeach()
+  set(headeye_c_libraries ${headeye_c_libraries} PARENT_SCOPE)
+  set(headeye_c_external ${headeye_c_external} PARENT_SCOPE)
+endfunction()
+_headeye_c_collect(headeye_wire)
+_headeye_c_collect(headeye_model_file)
+list(REMOVE_DUPLICATES headeye_c_external)
+
 set(headeye_c_objects)
-foreach(library IN ITEMS headeye_model headeye_proto headeye_model_file_proto
-                         headeye_wire headeye_model_file)
+foreach(library IN LISTS headeye_c_libraries)
   get_target_property(sources ${library} SOURCES)
   get_target_property(source_dir ${library} SOURCE_DIR)
   list(TRANSFORM sources PREPEND ${source_dir}/ REGEX "^[^/]")
@@ -61,9 +99,7 @@ target_include_directories(headeye_c
     ${PROJECT_SOURCE_DIR}/model/include)
 target_include_directories(headeye_c SYSTEM PRIVATE ${PROJECT_BINARY_DIR}/proto/gen)
 add_dependencies(headeye_c headeye_proto headeye_model_file_proto)
-target_link_libraries(headeye_c PRIVATE protobuf::libprotobuf gRPC::grpc++
-  OpenSSL::Crypto absl::status absl::statusor absl::strings absl::cord
-  absl::span)
+target_link_libraries(headeye_c PRIVATE ${headeye_c_external})
 target_link_options(headeye_c PRIVATE
   -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/headeye_c.map)
 # Every symbol resolved at link time, except in sanitizer builds, whose

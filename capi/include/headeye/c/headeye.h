@@ -113,11 +113,13 @@ HEADEYE_C_API const char* headeye_last_error(void);
 HEADEYE_C_API uint32_t headeye_clip_frame_count(const headeye_clip* clip);
 
 /* Frames first .. first + count - 1 into out[0 .. count - 1]; each frame is
- * a pure function of its index, so any chunking gives the same bits.
- * 0 on success (count 0 writes nothing and allows out NULL), else -1 and
- * the last error names the argument: "clip: NULL", "out: NULL", "first:
- * ..." when first >= N, "count: ..." when first + count > N. out is not
- * written on error. */
+ * a pure function of its index, so any chunking gives the same bits. No
+ * allocation, O(count log K) for K targets.
+ * 0 on success (count 0 writes nothing, allows out NULL, and needs only
+ * first <= N), else -1 and the last error names the argument: "clip: NULL",
+ * "out: NULL", "first: ..." when first >= N, "count: ..." when
+ * first + count > N (computed without overflow, so any count is safe).
+ * out is not written on error. */
 HEADEYE_C_API int headeye_clip_evaluate(const headeye_clip* clip,
                                         uint32_t first, uint32_t count,
                                         headeye_frame* out);
