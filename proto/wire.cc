@@ -17,32 +17,6 @@ absl::Status WithField(absl::Status status, const std::string& field) {
   return status;
 }
 
-v1::EyePhase EyePhaseToProto(EyePhase phase) {
-  switch (phase) {
-    case EyePhase::kLatency:
-      return v1::EYE_PHASE_LATENCY;
-    case EyePhase::kSaccade:
-      return v1::EYE_PHASE_SACCADE;
-    case EyePhase::kVor:
-      return v1::EYE_PHASE_VOR;
-    case EyePhase::kFixation:
-      return v1::EYE_PHASE_FIXATION;
-  }
-  return v1::EYE_PHASE_UNSPECIFIED;
-}
-
-v1::HeadPhase HeadPhaseToProto(HeadPhase phase) {
-  switch (phase) {
-    case HeadPhase::kLatency:
-      return v1::HEAD_PHASE_LATENCY;
-    case HeadPhase::kMovement:
-      return v1::HEAD_PHASE_MOVEMENT;
-    case HeadPhase::kHold:
-      return v1::HEAD_PHASE_HOLD;
-  }
-  return v1::HEAD_PHASE_UNSPECIFIED;
-}
-
 void PartToProto(const PartPlan& part, bool with_shape, v1::PlanPart* proto) {
   proto->set_start_s(part.start_s);
   proto->set_duration_s(part.duration_s);
@@ -97,103 +71,9 @@ ParameterSet<double> ParametersFromProto(const v1::ModelParameters& proto) {
   return p;
 }
 
-// Protobuf's wire format, for AppendFrameChunkBytes.
-constexpr int kWireVarint = 0;
-constexpr int kWireFixed64 = 1;
-constexpr int kWireLengthDelimited = 2;
-
-inline char* PutVarint(uint64_t value, char* p) {
-  while (value >= 0x80) {
-    *p++ = static_cast<char>(value | 0x80);
-    value >>= 7;
-  }
-  *p++ = static_cast<char>(value);
-  return p;
-}
-
-// Tags of fields 1..15 are one byte.
-inline char* PutTag(int field, int wire_type, char* p) {
-  *p++ = static_cast<char>((field << 3) | wire_type);
-  return p;
-}
-
-inline char* PutUint(int field, uint64_t value, char* p) {
-  if (value == 0) return p;
-  return PutVarint(value, PutTag(field, kWireVarint, p));
-}
-
-// A fixed64 is the value's 8 bytes little-endian, which on a little-endian
-// machine is its memory: one 8-byte copy.
-inline void PutFixed64(uint64_t bits, char* p) {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  std::memcpy(p, &bits, sizeof bits);
-#else
-  for (int i = 0; i < 8; ++i) p[i] = static_cast<char>(bits >> (8 * i));
-#endif
-}
-
-// Written whether or not it is sent, and then kept only if its bits are
-// not all zero (proto3 leaves out a default): no branch on the value, whose
-// zeros (pitch in a yaw-only script, the lid between blinks) come and go
-// unpredictably. The caller's buffer has room for all 9 bytes.
-inline char* PutDouble(int field, double value, char* p) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  *p = static_cast<char>((field << 3) | kWireFixed64);
-  PutFixed64(bits, p + 1);
-  return p + (bits != 0 ? 9 : 0);
-}
-
-// A HeadEyeFrame's fields into `p` (room for kMaxFrameBytes); returns the
-// end.
-inline char* PutFrame(const Frame& f, char* p) {
-  p = PutUint(1, f.index, p);
-  p = PutDouble(2, f.time_s, p);
-  p = PutDouble(3, f.head_yaw_deg, p);
-  p = PutDouble(4, f.eye_yaw_deg, p);
-  p = PutDouble(5, f.gaze_yaw_deg, p);
-  p = PutUint(6, static_cast<uint64_t>(EyePhaseToProto(f.eye_phase)), p);
-  p = PutUint(7, static_cast<uint64_t>(HeadPhaseToProto(f.head_phase)), p);
-  p = PutDouble(8, f.head_pitch_deg, p);
-  p = PutDouble(9, f.eye_pitch_deg, p);
-  p = PutDouble(10, f.gaze_pitch_deg, p);
-  p = PutDouble(11, f.eyelid_closure, p);
-  p = PutUint(12, f.target_index, p);
-  return p;
-}
-
-// 3 varints of at most 5 bytes and 2 of 1 with their tags, 8 doubles of 9.
-constexpr size_t kMaxFrameBytes = 3 * 6 + 2 * 2 + 8 * 9;
-// Each frame in a chunk: its tag, a one-byte length (a frame is < 128
-// bytes), its fields.
-static_assert(kMaxFrameBytes < 128);
-constexpr size_t kMaxChunkEntryBytes = 2 + kMaxFrameBytes;
-
 }  // namespace
 
-size_t MaxFrameChunkBytes(size_t frame_count) {
-  return frame_count * kMaxChunkEntryBytes;
-}
-
-size_t EncodeFrameChunk(absl::Span<const Frame> frames, char* out) {
-  char* p = out;
-  for (const Frame& frame : frames) {
-    p = PutTag(1, kWireLengthDelimited, p);
-    char* const length = p++;
-    char* const end = PutFrame(frame, p);
-    *length = static_cast<char>(end - p);
-    p = end;
-  }
-  return static_cast<size_t>(p - out);
-}
-
-void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out) {
-  const size_t at = out->size();
-  out->resize(at + MaxFrameChunkBytes(frames.size()));
-  out->resize(at + EncodeFrameChunk(frames, out->data() + at));
-}
-
-absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode) {
+SynthesisMode ModeFromProto(int proto_mode) {
   switch (proto_mode) {
     case v1::SYNTHESIS_MODE_UNSPECIFIED:
     case v1::SYNTHESIS_MODE_GAZE_LOCKED:
@@ -203,6 +83,13 @@ absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode) {
     case v1::SYNTHESIS_MODE_NATURAL:
       return SynthesisMode::kNatural;
   }
+  // No proto value is left that names a mode, whatever numbers the model's
+  // enumerators have; the model refuses the number it gets (a scoped enum
+  // holds any int).
+  return static_cast<SynthesisMode>(proto_mode);
+}
+
+absl::Status ModeError(int proto_mode) {
   return WithField(
       absl::InvalidArgumentError(absl::StrCat(
           "mode must be SYNTHESIS_MODE_UNSPECIFIED (0, served as GAZE_LOCKED), "
@@ -210,6 +97,13 @@ absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode) {
           "SYNTHESIS_MODE_NATURAL (3); got ",
           proto_mode)),
       kModeField);
+}
+
+absl::Status InWireTerms(absl::Status status, int proto_mode) {
+  if (!status.ok() && InvalidField(status) == kModeField) {
+    return ModeError(proto_mode);
+  }
+  return status;
 }
 
 v1::SynthesisMode ModeToProto(SynthesisMode mode) {
@@ -224,18 +118,20 @@ v1::SynthesisMode ModeToProto(SynthesisMode mode) {
   return v1::SYNTHESIS_MODE_GAZE_LOCKED;
 }
 
-absl::StatusOr<GazeRequest> RequestFromProto(const v1::GazeRequest& proto) {
+GazeRequest ToModel(const v1::GazeRequest& proto) {
   GazeRequest request;
   request.angle_deg = proto.angle_deg();
   request.display_time_s = proto.display_time_s();
   request.fps = proto.fps();
-  // The numeric fields are checked first, as the model orders its checks,
-  // so a request with several bad fields gets the same answer from the
-  // server and from the in-process model.
-  absl::StatusOr<SynthesisMode> mode = ModeFromProto(proto.mode());
-  request.mode = mode.value_or(SynthesisMode::kGazeLocked);
-  if (absl::Status s = ValidateGazeRequest(request); !s.ok()) return s;
-  if (!mode.ok()) return mode.status();
+  request.mode = ModeFromProto(proto.mode());
+  return request;
+}
+
+absl::StatusOr<GazeRequest> RequestFromProto(const v1::GazeRequest& proto) {
+  GazeRequest request = ToModel(proto);
+  if (absl::Status s = ValidateGazeRequest(request); !s.ok()) {
+    return InWireTerms(std::move(s), proto.mode());
+  }
   return request;
 }
 
@@ -326,8 +222,7 @@ absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto) {
   return frame;
 }
 
-absl::StatusOr<GazeScript> ScriptFromProto(const v1::GazeScript& proto,
-                                           const ModelTables& tables) {
+GazeScript ToModel(const v1::GazeScript& proto) {
   GazeScript script;
   script.targets.reserve(proto.targets_size());
   for (const v1::GazeTarget& t : proto.targets()) {
@@ -343,24 +238,19 @@ absl::StatusOr<GazeScript> ScriptFromProto(const v1::GazeScript& proto,
   script.start.eye_yaw_deg = proto.start().eye_yaw_deg();
   script.start.eye_pitch_deg = proto.start().eye_pitch_deg();
   script.fps = proto.fps();
+  script.mode = ModeFromProto(proto.mode());
   script.end_time_s = proto.end_time_s();
   script.blinks = proto.blinks();
   script.seed = proto.seed();
-  // The model checks the mode after targets, start and fps and before
-  // end_time_s and N. An unknown mode number is no SynthesisMode, so the
-  // fields before it are checked on a copy whose end (a millisecond, so
-  // N <= 2) cannot fail, and the mode is reported only when they are fine.
-  absl::StatusOr<SynthesisMode> mode = ModeFromProto(proto.mode());
-  if (!mode.ok()) {
-    GazeScript before_mode = script;
-    before_mode.end_time_s = 1e-3;
-    if (absl::Status s = ValidateGazeScript(before_mode, tables); !s.ok()) {
-      return s;
-    }
-    return mode.status();
+  return script;
+}
+
+absl::StatusOr<GazeScript> ScriptFromProto(const v1::GazeScript& proto,
+                                           const ModelTables& tables) {
+  GazeScript script = ToModel(proto);
+  if (absl::Status s = ValidateGazeScript(script, tables); !s.ok()) {
+    return InWireTerms(std::move(s), proto.mode());
   }
-  script.mode = *mode;
-  if (absl::Status s = ValidateGazeScript(script, tables); !s.ok()) return s;
   if (absl::Status s = CheckFramesPerChunk(proto.frames_per_chunk()); !s.ok()) {
     return s;
   }

@@ -5,6 +5,11 @@
 // proto; the remote CLI is the reverse. Both go through these functions so
 // that the two ends cannot disagree on a field, an enum value or a status.
 // Every conversion is exact: doubles cross the wire bit for bit.
+//
+// The conversions from proto to the model's requests (ToModel) are total
+// and check nothing: the model checks a request once, when the clip that
+// serves it is made against the tables of the model named (clip.h), and
+// InWireTerms words its refusal as the wire's.
 
 #ifndef HEADEYE_PROTO_WIRE_H_
 #define HEADEYE_PROTO_WIRE_H_
@@ -24,6 +29,7 @@
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.pb.h"
+#include "proto/frame_encoder.h"
 
 namespace headeye::wire {
 
@@ -33,16 +39,32 @@ namespace headeye::wire {
 // parsing the message. Absent when the status is about no field.
 inline constexpr char kFieldMetadataKey[] = "headeye-field";
 
-// SynthesisMode both ways. UNSPECIFIED is served as GAZE_LOCKED (the
-// contract); a number that is no SynthesisMode value is INVALID_ARGUMENT
-// naming "mode".
-absl::StatusOr<SynthesisMode> ModeFromProto(int proto_mode);
+// SynthesisMode both ways. UNSPECIFIED (0) is served as GAZE_LOCKED (the
+// contract); GAZE_LOCKED, PAPER and NATURAL are the model's; any other
+// number becomes a SynthesisMode value no mode has, which the model refuses
+// naming "mode" when the clip is made (InWireTerms words it).
+SynthesisMode ModeFromProto(int proto_mode);
 v1::SynthesisMode ModeToProto(SynthesisMode mode);
 
-// The request a GazeRequest asks for, validated: INVALID_ARGUMENT naming
-// the first bad field (angle_deg, display_time_s, fps, then mode) and its
-// range, with the field as the status payload (request.h). start_frame is
-// not part of the model request; see CheckStartFrame.
+// The wire's refusal of the mode number `proto_mode`: INVALID_ARGUMENT
+// naming "mode", the values allowed and the one received.
+absl::Status ModeError(int proto_mode);
+
+// A refusal of the model's (Clip::Make, Clip::MakeShift, the validators) as
+// the wire words it for a request whose mode field was `proto_mode`: a
+// refused mode gets ModeError's message, which names the proto's values and
+// the number sent; every other status is returned as it is.
+absl::Status InWireTerms(absl::Status status, int proto_mode);
+
+// The model request a GazeRequest asks for, field by field, unchecked
+// (mode through ModeFromProto). start_frame and model are not part of it.
+GazeRequest ToModel(const v1::GazeRequest& proto);
+
+// ToModel checked as the model checks it (ValidateGazeRequest), in the
+// wire's words: INVALID_ARGUMENT naming the first bad field (angle_deg,
+// display_time_s, fps, then mode) and its range, with the field as the
+// status payload (request.h). For clients that check before they send; the
+// server checks once, when it makes the clip.
 absl::StatusOr<GazeRequest> RequestFromProto(const v1::GazeRequest& proto);
 // The wire request for `request` starting at `start_frame`.
 v1::GazeRequest RequestToProto(const GazeRequest& request,
@@ -74,11 +96,16 @@ std::string ModelFromProto(const v1::GazeRequest& proto);
 inline constexpr uint32_t kMaxFramesPerChunk = 4096;
 inline constexpr char kFramesPerChunkField[] = "frames_per_chunk";
 
-// The script a GazeScript asks for, validated against `tables` (the
-// model's OMR bounds the start pose): INVALID_ARGUMENT naming the first bad
-// field path as ValidateGazeScript orders them (an unknown mode number is
-// reported where the model checks the mode), then frames_per_chunk.
-// start_frame and model are not part of the model's script.
+// The model script a GazeScript asks for, field by field, unchecked (mode
+// through ModeFromProto). start_frame, model and frames_per_chunk are not
+// part of it.
+GazeScript ToModel(const v1::GazeScript& proto);
+
+// ToModel checked against `tables` (the model's OMR bounds the start pose)
+// in the wire's words: INVALID_ARGUMENT naming the first bad field path as
+// ValidateGazeScript orders them (an unknown mode number where the model
+// checks the mode), then frames_per_chunk. For clients that check before
+// they send; the server checks once, when it makes the clip.
 absl::StatusOr<GazeScript> ScriptFromProto(const v1::GazeScript& proto,
                                            const ModelTables& tables);
 // The wire script for `script` from `start_frame` in chunks of
@@ -94,24 +121,8 @@ absl::Status CheckFramesPerChunk(uint32_t frames_per_chunk);
 // reader takes a chunk apart with FrameFromProto per frame.
 void FramesToChunk(absl::Span<const Frame> frames, v1::FrameChunk* chunk);
 
-// The serialized bytes of the FrameChunk FramesToChunk would build, equal
-// to protobuf's serialization of it byte for byte (fields in number order,
-// proto3 defaults left out: a double only when its bits are not all zero,
-// so -0.0 is sent), appended to `out` without building the messages: what
-// the server writes per chunk.
-void AppendFrameChunkBytes(absl::Span<const Frame> frames, std::string* out);
-
-// The same bytes written to `out`, which must have room for
-// MaxFrameChunkBytes(frames.size()); returns the length of the bytes (at
-// most that). Bytes of `out` between that length and the bound may be
-// overwritten (a field left out is still written, then not counted). For a
-// caller that owns the memory the bytes go to (the server encodes into a gRPC
-// slice, with no copy and no zero fill).
-size_t EncodeFrameChunk(absl::Span<const Frame> frames, char* out);
-
-// An upper bound on the serialized FrameChunk of `frame_count` frames: 94
-// bytes a frame.
-size_t MaxFrameChunkBytes(size_t frame_count);
+// The hand-written encoder of the bytes FrameToProto and FramesToChunk's
+// messages serialize to is proto/frame_encoder.h (included above).
 
 // Plans both ways. PlanFromProto gives back exactly the
 // model's GazePlan (request, derived |angle| and sign included); it rejects

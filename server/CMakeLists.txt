@@ -11,7 +11,6 @@ add_library(headeye_server
   metrics.cc
   model_registry.cc
   server.cc
-  script_reactor.cc
   server_options.cc
   service.cc
 )

@@ -9,15 +9,17 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "headeye/model/frame.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/numbers.h"
 #include "headeye/model/plan.h"
+#include "headeye/model/script.h"
 #include "proto/wire.h"
-#include "server/reactor_annotations.h"
+#include "server/clip_stream.h"
 #include "spdlog/spdlog.h"
 
 namespace headeye::server {
@@ -25,6 +27,8 @@ namespace {
 
 // The field a refusal names in the metrics for a body that does not parse.
 constexpr char kRequestBodyField[] = "request";
+// The limit a script longer than --max_frames_per_call names.
+constexpr char kFrameCapLimit[] = "max_frames_per_call";
 
 // The request as logged: every field, numbers in shortest round-trip form
 // so a logged request can be replayed exactly.
@@ -40,9 +44,25 @@ std::string DescribeRequest(const v1::GazeRequest& request) {
       " start_frame=", request.start_frame());
 }
 
-// Parses the raw request; INVALID_ARGUMENT naming the body otherwise.
-absl::Status ParseRequest(const grpc::ByteBuffer& raw,
-                          v1::GazeRequest* request) {
+// The script as logged: its shape, not its targets (up to 10000 of them);
+// numbers in shortest round-trip form.
+std::string DescribeScript(const v1::GazeScript& script) {
+  const std::string mode = v1::SynthesisMode_IsValid(script.mode())
+                               ? v1::SynthesisMode_Name(script.mode())
+                               : absl::StrCat(static_cast<int>(script.mode()));
+  return absl::StrCat(
+      "targets=", script.targets_size(), " fps=", FormatShortest(script.fps()),
+      " mode=", mode, " end_time_s=", FormatShortest(script.end_time_s()),
+      " blinks=", script.blinks() ? "true" : "false", " seed=", script.seed(),
+      " model=\"", script.model(), "\" start_frame=", script.start_frame(),
+      " frames_per_chunk=", script.frames_per_chunk());
+}
+
+// Parses the raw request into `message`; INVALID_ARGUMENT naming the body
+// (`malformed`, and its size) otherwise.
+template <typename Message>
+absl::Status ParseBody(const grpc::ByteBuffer& raw, const char* malformed,
+                       Message* message) {
   // No message at all: the call ended before its request arrived (the
   // client cancelled, or gRPC's memory quota reset the stream).
   if (!raw.Valid()) {
@@ -52,23 +72,13 @@ absl::Status ParseRequest(const grpc::ByteBuffer& raw,
   }
   grpc::ByteBuffer copy(raw);  // Deserialize consumes its buffer.
   const size_t bytes = raw.Length();
-  if (!grpc::SerializationTraits<v1::GazeRequest>::Deserialize(&copy, request)
-           .ok()) {
+  if (!grpc::SerializationTraits<Message>::Deserialize(&copy, message).ok()) {
     absl::Status status = absl::InvalidArgumentError(
-        absl::StrCat(kMalformedRequestMessage, " (", bytes, " bytes)"));
+        absl::StrCat(malformed, " (", bytes, " bytes)"));
     status.SetPayload(kFieldPayloadUrl, absl::Cord(kRequestBodyField));
     return status;
   }
   return absl::OkStatus();
-}
-
-// Names the field a failed status is about in the trailing metadata, where
-// the client finds it (wire::kFieldMetadataKey).
-void AttachField(grpc::CallbackServerContext* context,
-                 const absl::Status& status) {
-  const std::string field = InvalidField(status);
-  if (!field.empty())
-    context->AddTrailingMetadata(wire::kFieldMetadataKey, field);
 }
 
 double SecondsSince(absl::Time start) {
@@ -83,159 +93,6 @@ std::string DroppedNote(uint64_t dropped) {
 }
 
 }  // namespace
-
-// One Synthesize call. Exactly one operation (initial metadata or a write)
-// is outstanding from Begin until Finish, so the reactions that touch the
-// members run one after another, never concurrently, and every path ends in
-// Finish (a cancel fails the outstanding operation).
-class HeadEyeServiceImpl::FrameStream final
-    : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
- public:
-  FrameStream(HeadEyeServiceImpl* service, grpc::CallbackServerContext* context)
-      : service_(service),
-        context_(context),
-        id_(service->next_call_id_.fetch_add(1, std::memory_order_relaxed)),
-        peer_(context->peer()),
-        start_time_(absl::Now()),
-        connection_first_seen_(service->ConnectionFirstSeen(peer_)) {
-    service_->metrics_.CallStarted(Method::kSynthesize);
-  }
-
-  void set_description(std::string description) {
-    description_ = std::move(description);
-  }
-  void set_admitted() { admitted_ = true; }
-
-  // Ends the call with `status` before any frame.
-  void Fail(const absl::Status& status) {
-    outcome_ = status;
-    refused_ = true;
-    service_->CountRefusal(status);
-    AttachField(context_, status);
-    HEADEYE_OPERATION_START(this);
-    Finish(wire::ToGrpcStatus(status));
-  }
-
-  // Streams frames [start_frame, plan.frame_count); start_frame must be
-  // valid (CheckStartFrame).
-  void Begin(GazePlan plan, uint32_t start_frame) {
-    plan_ = std::move(plan);
-    first_ = start_frame;
-    next_ = start_frame;
-    // Initial metadata goes out alone and first: a buffer_hint write before
-    // it has been sent would leave the headers buffered with the frames and
-    // the stream hanging.
-    HEADEYE_OPERATION_START(this);
-    StartSendInitialMetadata();
-  }
-
-  void OnSendInitialMetadataDone(bool ok) override {
-    HEADEYE_REACTION_BEGIN(this);
-    if (!ok) return EndEarly();
-    WriteNext();
-  }
-
-  void OnWriteDone(bool ok) override {
-    HEADEYE_REACTION_BEGIN(this);
-    if (!ok) return EndEarly();
-    WriteNext();
-  }
-
-  void OnDone() override {
-    HEADEYE_REACTION_BEGIN(this);
-    const uint32_t generated = next_ - first_;
-    const double seconds = SecondsSince(start_time_);
-    const std::string code(absl::StatusCodeToString(outcome_.code()));
-    if (outcome_.ok()) {
-      Log(spdlog::level::debug,
-          absl::StrCat("Synthesize #", id_, " from ", peer_, " (", description_,
-                       "): OK, ", generated, " frames generated [", first_,
-                       ", ", next_, ") in ",
-                       absl::StrFormat("%.3f", seconds * 1e3), " ms"),
-          {{"event", "call"},
-           {"method", "Synthesize"},
-           {"id", id_},
-           {"peer", peer_},
-           {"request", description_},
-           {"code", code},
-           {"frames", generated},
-           {"ms", seconds * 1e3}});
-    } else {
-      // Frames generated of those asked for: how early generation stopped.
-      const uint32_t asked = refused_ ? 0 : plan_.frame_count - first_;
-      service_->LogFailedCall(
-          absl::StrCat("Synthesize #", id_, " from ", peer_, " (", description_,
-                       ") failed: ", code, ": ", outcome_.message(), "; ",
-                       generated, " of ", asked, " frames generated after ",
-                       absl::StrFormat("%.3f", seconds * 1e3), " ms"),
-          {{"event", "call"},
-           {"method", "Synthesize"},
-           {"id", id_},
-           {"peer", peer_},
-           {"request", description_},
-           {"code", code},
-           {"error", outcome_.message()},
-           {"ended_by", ended_by_},
-           {"frames", generated},
-           {"frames_asked", asked},
-           {"ms", seconds * 1e3}});
-    }
-    service_->metrics_.CallEnded(Method::kSynthesize, outcome_.code(), seconds);
-    if (admitted_) service_->ReleaseCall();
-    delete this;
-  }
-
- private:
-  // Evaluates frame next_ and writes it; the last frame goes with the OK
-  // status in one operation.
-  void WriteNext() {
-    wire::FrameToProto(EvaluateFrame(plan_, next_), &frame_);
-    ++next_;
-    service_->frames_generated_.fetch_add(1, std::memory_order_relaxed);
-    bool own_buffer = false;
-    buffer_.Clear();
-    grpc::SerializationTraits<v1::HeadEyeFrame>::Serialize(frame_, &buffer_,
-                                                           &own_buffer);
-    service_->metrics_.FrameSent(buffer_.Length());
-    // Nothing of the stream is touched once the write has started: its
-    // completion may run on another thread at once.
-    const bool last = next_ == plan_.frame_count;
-    HEADEYE_OPERATION_START(this);
-    if (last) {
-      StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
-    } else {
-      StartWrite(&buffer_, grpc::WriteOptions().set_buffer_hint());
-    }
-  }
-
-  void EndEarly() {
-    outcome_ = service_->WhyCut(context_, connection_first_seen_);
-    ended_by_ =
-        outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
-    const grpc::Status status = wire::ToGrpcStatus(outcome_);
-    HEADEYE_OPERATION_START(this);
-    Finish(status);
-  }
-
-  HeadEyeServiceImpl* const service_;
-  grpc::CallbackServerContext* const context_;
-  const uint64_t id_;
-  const std::string peer_;
-  const absl::Time start_time_;
-  const absl::Time connection_first_seen_;
-  std::string description_ = "unparsed";
-  bool admitted_ = false;
-  bool refused_ = false;
-  std::string ended_by_ = "server";
-  GazePlan plan_;
-  uint32_t first_ = 0;
-  uint32_t next_ = 0;
-  // The frame being written and its serialized form; gRPC reads the buffer
-  // until the write has completed, and both are reused only after that.
-  v1::HeadEyeFrame frame_;
-  grpc::ByteBuffer buffer_;
-  absl::Status outcome_;
-};
 
 HeadEyeServiceImpl::HeadEyeServiceImpl(const ModelTables& tables,
                                        const ServiceOptions& options)
@@ -258,6 +115,12 @@ HeadEyeServiceImpl::~HeadEyeServiceImpl() {
                      "--invalid_call_logs_per_second since the last one"),
         {{"event", "log_lines_dropped"}, {"dropped_lines", dropped}});
   }
+}
+
+absl::Status HeadEyeServiceImpl::CallLimitError() const {
+  return absl::ResourceExhaustedError(absl::StrCat(
+      "the server is at its limit of ", options_.max_calls_total,
+      " calls in flight (--max_calls_total); retry later, with backoff"));
 }
 
 bool HeadEyeServiceImpl::AdmitCall() {
@@ -360,35 +223,98 @@ void HeadEyeServiceImpl::CountRefusal(const absl::Status& status) {
   metrics_.RequestRejected(field.empty() ? "unknown" : field);
 }
 
+void HeadEyeServiceImpl::AttachField(grpc::CallbackServerContext* context,
+                                     const absl::Status& status) {
+  const std::string field = InvalidField(status);
+  if (!field.empty())
+    context->AddTrailingMetadata(wire::kFieldMetadataKey, field);
+}
+
+absl::StatusOr<Clip> HeadEyeServiceImpl::ShiftClip(
+    const v1::GazeRequest& request) const {
+  absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
+  if (!tables.ok()) return tables.status();
+  absl::StatusOr<Clip> clip = Clip::MakeShift(wire::ToModel(request), **tables);
+  if (!clip.ok()) return wire::InWireTerms(clip.status(), request.mode());
+  return clip;
+}
+
+absl::StatusOr<Clip> HeadEyeServiceImpl::ScriptClip(
+    const v1::GazeScript& script) const {
+  absl::StatusOr<const ModelTables*> tables = models_->Find(script.model());
+  if (!tables.ok()) return tables.status();
+  absl::StatusOr<Clip> clip = Clip::Make(wire::ToModel(script), **tables);
+  if (!clip.ok()) return wire::InWireTerms(clip.status(), script.mode());
+  return clip;
+}
+
 grpc::ServerWriteReactor<grpc::ByteBuffer>* HeadEyeServiceImpl::Synthesize(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw) {
-  auto* stream = new FrameStream(this, context);
+  auto* stream = new ClipStream<FramePerMessage>(this, context);
   v1::GazeRequest request;
-  if (absl::Status parsed = ParseRequest(*raw, &request); !parsed.ok()) {
+  if (absl::Status parsed = ParseBody(*raw, kMalformedRequestMessage, &request);
+      !parsed.ok()) {
     stream->Fail(parsed);
     return stream;
   }
   stream->set_description(DescribeRequest(request));
   if (!AdmitCall()) {
-    stream->Fail(absl::ResourceExhaustedError(absl::StrCat(
-        "the server is at its limit of ", options_.max_calls_total,
-        " calls in flight (--max_calls_total); retry later, with backoff")));
+    stream->Fail(CallLimitError());
     return stream;
   }
   stream->set_admitted();
-  absl::StatusOr<GazeRequest> model_request = wire::RequestFromProto(request);
-  absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
-  absl::StatusOr<GazePlan> plan = !model_request.ok() ? model_request.status()
-                                  : !tables.ok()
-                                      ? tables.status()
-                                      : MakeGazePlan(*model_request, **tables);
+  absl::StatusOr<Clip> clip = ShiftClip(request);
   const absl::Status status =
-      plan.ok() ? CheckStartFrame(*plan, request.start_frame()) : plan.status();
-  if (status.ok()) {
-    stream->Begin(*std::move(plan), request.start_frame());
-  } else {
+      clip.ok() ? clip->CheckStartFrame(request.start_frame()) : clip.status();
+  if (!status.ok()) {
     stream->Fail(status);
+    return stream;
   }
+  stream->Begin(*std::move(clip), request.start_frame(), 1);
+  return stream;
+}
+
+grpc::ServerWriteReactor<grpc::ByteBuffer>*
+HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
+                                     const grpc::ByteBuffer* raw) {
+  auto* stream = new ClipStream<FrameChunks>(this, context);
+  v1::GazeScript request;
+  if (absl::Status parsed = ParseBody(*raw, kMalformedScriptMessage, &request);
+      !parsed.ok()) {
+    stream->Fail(parsed);
+    return stream;
+  }
+  stream->set_description(DescribeScript(request));
+  if (!AdmitCall()) {
+    stream->Fail(CallLimitError());
+    return stream;
+  }
+  stream->set_admitted();
+  // The script's fields, then frames_per_chunk, start_frame and the frame
+  // cap: the order the contract's error table is checked in.
+  absl::StatusOr<Clip> clip = ScriptClip(request);
+  absl::Status status = clip.status();
+  if (status.ok()) {
+    status = wire::CheckFramesPerChunk(request.frames_per_chunk());
+  }
+  if (status.ok()) status = clip->CheckStartFrame(request.start_frame());
+  if (status.ok() && clip->frame_count() - request.start_frame() >
+                         options_.max_frames_per_call) {
+    status = absl::ResourceExhaustedError(absl::StrCat(
+        "the script asks for ", clip->frame_count() - request.start_frame(),
+        " frames from start_frame ", request.start_frame(),
+        "; this server serves at most ", options_.max_frames_per_call,
+        " per call (--max_frames_per_call)"));
+    status.SetPayload(kFieldPayloadUrl, absl::Cord(kFrameCapLimit));
+  }
+  if (!status.ok()) {
+    stream->Fail(status);
+    return stream;
+  }
+  const uint32_t frames_per_chunk = request.frames_per_chunk() == 0
+                                        ? kDefaultFramesPerChunk
+                                        : request.frames_per_chunk();
+  stream->Begin(*std::move(clip), request.start_frame(), frames_per_chunk);
   return stream;
 }
 
@@ -400,28 +326,20 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
   metrics_.CallStarted(Method::kPlan);
   ConnectionFirstSeen(context->peer());
   v1::GazeRequest request;
-  absl::Status status = ParseRequest(*raw, &request);
+  const absl::Status parsed =
+      ParseBody(*raw, kMalformedRequestMessage, &request);
   const std::string description =
-      status.ok() ? DescribeRequest(request) : "unparsed";
-  bool admitted = false;
-  absl::StatusOr<GazePlan> plan = absl::UnknownError("not planned");
-  if (!status.ok()) {
-    plan = status;
-  } else if (admitted = AdmitCall(); !admitted) {
-    plan = absl::ResourceExhaustedError(absl::StrCat(
-        "the server is at its limit of ", options_.max_calls_total,
-        " calls in flight (--max_calls_total); retry later, with backoff"));
-  } else {
-    absl::StatusOr<GazeRequest> model_request = wire::RequestFromProto(request);
-    absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
-    plan = !model_request.ok() ? model_request.status()
-           : !tables.ok()      ? tables.status()
-                               : MakeGazePlan(*model_request, **tables);
-  }
-  const std::string code(absl::StatusCodeToString(plan.status().code()));
-  if (plan.ok()) {
+      parsed.ok() ? DescribeRequest(request) : "unparsed";
+  const bool admitted = parsed.ok() && AdmitCall();
+  const absl::StatusOr<Clip> clip = !parsed.ok() ? parsed
+                                    : admitted   ? ShiftClip(request)
+                                                 : CallLimitError();
+  const absl::Status status = clip.status();
+  const std::string code(absl::StatusCodeToString(status.code()));
+  if (clip.ok()) {
+    const GazePlan& plan = *clip->plan();
     v1::GazePlan proto;
-    wire::PlanToProto(*plan, &proto);
+    wire::PlanToProto(plan, &proto);
     proto.set_model(wire::ModelFromProto(request));
     bool own_buffer = false;
     grpc::SerializationTraits<v1::GazePlan>::Serialize(proto, response,
@@ -429,7 +347,7 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
     metrics_.ResponseSent(response->Length());
     Log(spdlog::level::debug,
         absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     "): OK, N = ", plan->frame_count, " in ",
+                     "): OK, N = ", plan.frame_count, " in ",
                      absl::StrFormat("%.3f", SecondsSince(start) * 1e3), " ms"),
         {{"event", "call"},
          {"method", "Plan"},
@@ -437,28 +355,28 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
          {"peer", context->peer()},
          {"request", description},
          {"code", code},
-         {"frames", plan->frame_count},
+         {"frames", plan.frame_count},
          {"ms", SecondsSince(start) * 1e3}});
   } else {
-    CountRefusal(plan.status());
+    CountRefusal(status);
     LogFailedCall(
         absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     ") failed: ", code, ": ", plan.status().message()),
+                     ") failed: ", code, ": ", status.message()),
         {{"event", "call"},
          {"method", "Plan"},
          {"id", id},
          {"peer", context->peer()},
          {"request", description},
          {"code", code},
-         {"error", plan.status().message()},
+         {"error", status.message()},
          {"ended_by", "server"},
          {"ms", SecondsSince(start) * 1e3}});
-    AttachField(context, plan.status());
+    AttachField(context, status);
   }
   if (admitted) ReleaseCall();
-  metrics_.CallEnded(Method::kPlan, plan.status().code(), SecondsSince(start));
+  metrics_.CallEnded(Method::kPlan, status.code(), SecondsSince(start));
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(wire::ToGrpcStatus(plan.status()));
+  reactor->Finish(wire::ToGrpcStatus(status));
   return reactor;
 }
 

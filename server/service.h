@@ -2,9 +2,10 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // The headeye.v1.HeadEyeService implementation: a thin adapter over the
-// model (proto -> model types, MakeGazePlan / EvaluateFrame, model ->
-// proto, wire::ToGrpcStatus), on gRPC's callback API so that no thread
-// blocks on a slow client.
+// model (proto -> model types, a Clip made against the tables of the model
+// named, its frames -> proto, wire::ToGrpcStatus), on gRPC's callback API
+// so that no thread blocks on a slow client. Every streaming RPC is served
+// by one reactor, ClipStream (clip_stream.h).
 //
 // The methods are registered raw (request and responses as byte buffers):
 // the service parses the request itself, so a body that is no GazeRequest
@@ -25,6 +26,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.grpc.pb.h"
 #include "server/log.h"
@@ -90,9 +92,8 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   // Streams a gaze script's frames [start_frame, N) in FrameChunks of
   // frames_per_chunk (kDefaultFramesPerChunk for 0), with Synthesize's flow
   // control, cancellation, deadline and status rules: a chunk is evaluated
-  // (EvaluateScriptFrames, by index) only when the previous write has
-  // completed, so memory is one chunk whatever the clip's length. Defined
-  // in script_reactor.cc.
+  // (by index) only when the previous write has completed, so memory is one
+  // chunk whatever the clip's length.
   grpc::ServerWriteReactor<grpc::ByteBuffer>* SynthesizeScript(
       grpc::CallbackServerContext* context,
       const grpc::ByteBuffer* request) override;
@@ -129,11 +130,19 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   int64_t streams_in_flight() const { return metrics_.streams_in_flight(); }
 
  private:
-  class FrameStream;
-  class ScriptStream;
+  template <typename Encoding>
+  friend class ClipStream;
+
+  // The Clip a call streams, made against the tables of the model `model`
+  // names (NOT_FOUND naming it when not loaded), its refusals in the
+  // wire's words.
+  absl::StatusOr<Clip> ShiftClip(const v1::GazeRequest& request) const;
+  absl::StatusOr<Clip> ScriptClip(const v1::GazeScript& script) const;
 
   // Counts a call in; false (and not counted) past max_calls_total.
   bool AdmitCall();
+  // The refusal past max_calls_total.
+  absl::Status CallLimitError() const;
   void ReleaseCall();
   // Remembers when connection `peer` was first seen; returns that time.
   absl::Time ConnectionFirstSeen(const std::string& peer);
@@ -147,6 +156,10 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
                      std::initializer_list<LogField> fields);
   // Refusal accounting: the field named, or the limit.
   void CountRefusal(const absl::Status& status);
+  // Names the field a failed status is about in the trailing metadata,
+  // where the client finds it (wire::kFieldMetadataKey).
+  static void AttachField(grpc::CallbackServerContext* context,
+                          const absl::Status& status);
 
   // Set when the service was made from bare tables.
   std::unique_ptr<const ModelRegistry> owned_models_;

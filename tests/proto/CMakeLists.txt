@@ -1,6 +1,9 @@
 # The wire layer (proto <-> model conversions, status mapping) and the
 # proto's lint.
 headeye_test(headeye_wire_test LABEL proto SOURCES wire_test.cc LIBS headeye::wire)
+# The hand-written frame encoder against headeye.v1's descriptor.
+headeye_test(headeye_frame_encoder_test LABEL proto
+  SOURCES frame_encoder_test.cc LIBS headeye::wire)
 
 # The proto passes buf lint (STANDARD and COMMENTS, minus the three rules
 # the contract's names break; see proto/buf.yaml).

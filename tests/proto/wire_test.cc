@@ -6,6 +6,7 @@
 
 #include "proto/wire.h"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -25,28 +26,95 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-TEST(WireTest, ModeFromProtoServesUnspecifiedAsGazeLockedAndRejectsUnknown) {
-  EXPECT_EQ(*wire::ModeFromProto(v1::SYNTHESIS_MODE_UNSPECIFIED),
+TEST(WireTest, ModeFromProtoServesUnspecifiedAsGazeLockedAndPassesUnknownOn) {
+  EXPECT_EQ(wire::ModeFromProto(v1::SYNTHESIS_MODE_UNSPECIFIED),
             SynthesisMode::kGazeLocked);
-  EXPECT_EQ(*wire::ModeFromProto(v1::SYNTHESIS_MODE_GAZE_LOCKED),
+  EXPECT_EQ(wire::ModeFromProto(v1::SYNTHESIS_MODE_GAZE_LOCKED),
             SynthesisMode::kGazeLocked);
-  EXPECT_EQ(*wire::ModeFromProto(v1::SYNTHESIS_MODE_PAPER),
+  EXPECT_EQ(wire::ModeFromProto(v1::SYNTHESIS_MODE_PAPER),
             SynthesisMode::kPaper);
-  EXPECT_EQ(*wire::ModeFromProto(v1::SYNTHESIS_MODE_NATURAL),
+  EXPECT_EQ(wire::ModeFromProto(v1::SYNTHESIS_MODE_NATURAL),
             SynthesisMode::kNatural);
   for (SynthesisMode mode : {SynthesisMode::kGazeLocked, SynthesisMode::kPaper,
                              SynthesisMode::kNatural}) {
-    EXPECT_EQ(*wire::ModeFromProto(wire::ModeToProto(mode)), mode);
+    EXPECT_EQ(wire::ModeFromProto(wire::ModeToProto(mode)), mode);
   }
-  for (int bad : {4, -1, 42, std::numeric_limits<int>::max()}) {
-    absl::StatusOr<SynthesisMode> mode = wire::ModeFromProto(bad);
-    ASSERT_FALSE(mode.ok());
-    EXPECT_EQ(mode.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_THAT(std::string(mode.status().message()), HasSubstr("mode"));
-    EXPECT_THAT(std::string(mode.status().message()),
-                HasSubstr(std::to_string(bad)));
-    EXPECT_EQ(InvalidField(mode.status()), "mode");
+  // Any other number is no mode: the model refuses it naming "mode", and
+  // the wire words the refusal with the number sent.
+  for (int bad : {4, -1, 42, std::numeric_limits<int>::max(),
+                  std::numeric_limits<int>::min()}) {
+    SCOPED_TRACE(bad);
+    GazeRequest request;
+    request.angle_deg = 10;
+    request.display_time_s = 1;
+    request.fps = 30;
+    request.mode = wire::ModeFromProto(bad);
+    const absl::Status refused = ValidateGazeRequest(request);
+    ASSERT_EQ(InvalidField(refused), "mode");
+    const absl::Status worded = wire::InWireTerms(refused, bad);
+    EXPECT_EQ(worded.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_EQ(worded, wire::ModeError(bad));
+    EXPECT_THAT(std::string(worded.message()),
+                HasSubstr("mode must be SYNTHESIS_MODE_UNSPECIFIED (0, served "
+                          "as GAZE_LOCKED)"));
+    EXPECT_THAT(std::string(worded.message()),
+                HasSubstr("; got " + std::to_string(bad)));
+    EXPECT_EQ(InvalidField(worded), "mode");
   }
+}
+
+TEST(WireTest, InWireTermsKeepsEveryOtherStatus) {
+  EXPECT_TRUE(wire::InWireTerms(absl::OkStatus(), 42).ok());
+  absl::Status angle = absl::InvalidArgumentError("angle_deg must be ...");
+  angle.SetPayload(kFieldPayloadUrl, absl::Cord("angle_deg"));
+  EXPECT_EQ(wire::InWireTerms(angle, 42), angle);
+  const absl::Status plain = absl::NotFoundError("no model");
+  EXPECT_EQ(wire::InWireTerms(plain, 7), plain);
+}
+
+// The conversions check nothing: every value crosses as it is, bit for bit,
+// for the model to refuse when the clip is made.
+TEST(WireTest, ToModelIsTotal) {
+  v1::GazeRequest request;
+  request.set_angle_deg(std::numeric_limits<double>::quiet_NaN());
+  request.set_display_time_s(-0.0);
+  request.set_fps(1e300);
+  request.set_mode(static_cast<v1::SynthesisMode>(77));
+  const GazeRequest model = wire::ToModel(request);
+  EXPECT_TRUE(std::isnan(model.angle_deg));
+  EXPECT_TRUE(std::signbit(model.display_time_s));
+  EXPECT_EQ(model.fps, 1e300);
+  EXPECT_EQ(model.mode, wire::ModeFromProto(77));
+
+  v1::GazeScript script;
+  for (int k = 0; k < 3; ++k) {
+    v1::GazeTarget* t = script.add_targets();
+    t->set_onset_s(3.0 - k);  // Decreasing: the model's to refuse.
+    t->set_yaw_deg(-500.0 * k);
+    t->set_pitch_deg(std::numeric_limits<double>::infinity());
+    t->set_display_time_s(-1);
+  }
+  script.mutable_start()->set_eye_yaw_deg(80);
+  script.set_fps(-3);
+  script.set_mode(static_cast<v1::SynthesisMode>(-5));
+  script.set_end_time_s(1e9);
+  script.set_blinks(true);
+  script.set_seed(99);
+  const GazeScript converted = wire::ToModel(script);
+  ASSERT_EQ(converted.targets.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(converted.targets[k].onset_s, 3.0 - k);
+    EXPECT_EQ(converted.targets[k].yaw_deg, -500.0 * k);
+    EXPECT_EQ(converted.targets[k].pitch_deg,
+              std::numeric_limits<double>::infinity());
+    EXPECT_EQ(converted.targets[k].display_time_s, -1);
+  }
+  EXPECT_EQ(converted.start.eye_yaw_deg, 80);
+  EXPECT_EQ(converted.fps, -3);
+  EXPECT_EQ(converted.mode, wire::ModeFromProto(-5));
+  EXPECT_EQ(converted.end_time_s, 1e9);
+  EXPECT_TRUE(converted.blinks);
+  EXPECT_EQ(converted.seed, 99u);
 }
 
 TEST(WireTest, RequestFromProtoChecksNumbersBeforeMode) {
@@ -384,59 +452,6 @@ TEST(WireScriptTest, ChunkHoldsTheFramesInOrder) {
     EXPECT_EQ(Bits(f->eyelid_closure), Bits(frames[i].eyelid_closure));
     EXPECT_EQ(f->target_index, frames[i].target_index);
   }
-}
-
-TEST(WireScriptTest, ChunkBytesAreProtobufsSerialization) {
-  absl::StatusOr<ScriptPlan> plan = MakeScriptPlan(SampleScript());
-  ASSERT_TRUE(plan.ok());
-  std::vector<Frame> frames(plan->frame_count);
-  EvaluateScriptFrames(*plan, 0, absl::MakeSpan(frames));
-  // Edge values: zeros (left out), -0.0 (sent), the largest index.
-  Frame edge = frames[3];
-  edge.index = 0xFFFFFFFFu;
-  edge.head_yaw_deg = -0.0;
-  edge.eye_yaw_deg = 0.0;
-  edge.target_index = 0;
-  edge.eyelid_closure = std::numeric_limits<double>::denorm_min();
-  frames.push_back(edge);
-  for (size_t first : {size_t{0}, size_t{1}, frames.size() - 1}) {
-    const absl::Span<const Frame> span =
-        absl::MakeConstSpan(frames).subspan(first);
-    v1::FrameChunk chunk;
-    wire::FramesToChunk(span, &chunk);
-    std::string bytes = "prefix";
-    wire::AppendFrameChunkBytes(span, &bytes);
-    EXPECT_EQ(bytes, "prefix" + chunk.SerializeAsString()) << first;
-  }
-}
-
-// The bound holds for the largest frame there is (every field sent, the
-// varints at their longest), and EncodeFrameChunk writes exactly protobuf's
-// bytes into the caller's memory, nothing past the bound.
-TEST(WireScriptTest, EncodeFrameChunkStaysInsideItsBound) {
-  Frame widest;
-  widest.index = 0xFFFFFFFFu;
-  widest.target_index = 0xFFFFFFFFu;
-  widest.eye_phase = EyePhase::kFixation;
-  widest.head_phase = HeadPhase::kHold;
-  for (double* v :
-       {&widest.time_s, &widest.head_yaw_deg, &widest.eye_yaw_deg,
-        &widest.gaze_yaw_deg, &widest.head_pitch_deg, &widest.eye_pitch_deg,
-        &widest.gaze_pitch_deg, &widest.eyelid_closure}) {
-    *v = -1.0e300;
-  }
-  const std::vector<Frame> frames(3, widest);
-  v1::FrameChunk chunk;
-  wire::FramesToChunk(frames, &chunk);
-  const std::string expected = chunk.SerializeAsString();
-  const size_t bound = wire::MaxFrameChunkBytes(frames.size());
-  ASSERT_LE(expected.size(), bound);
-  std::string buffer(bound + 16, '\x5a');
-  const size_t written = wire::EncodeFrameChunk(frames, buffer.data());
-  ASSERT_EQ(written, expected.size());
-  EXPECT_EQ(buffer.substr(0, written), expected);
-  EXPECT_EQ(buffer.substr(bound), std::string(16, '\x5a'));
-  EXPECT_EQ(wire::EncodeFrameChunk({}, buffer.data()), 0u);
 }
 
 }  // namespace
