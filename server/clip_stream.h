@@ -95,8 +95,12 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
   void set_description(std::string description) {
     description_ = std::move(description);
   }
-  // The call holds a slot of --max_calls_total, released when it is done.
-  void set_admitted() { admitted_ = true; }
+  // The call holds a slot of `client`'s (AdmitCall), released when it is
+  // done.
+  void set_admitted(std::string client) {
+    admitted_ = true;
+    client_ = std::move(client);
+  }
 
   // Ends the call with `status` before any frame: counted as a refusal,
   // its field (if any) in the trailing metadata.
@@ -118,24 +122,33 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     first_ = start_frame;
     next_ = start_frame;
     frames_.resize(std::min(frames_per_message, end_ - start_frame));
+    service_->Watch(&watch_);
+    watched_ = true;
     HEADEYE_OPERATION_START(this);
     StartSendInitialMetadata();
   }
 
   void OnSendInitialMetadataDone(bool ok) override {
     HEADEYE_REACTION_BEGIN(this);
+    watch_.completions.fetch_add(1, std::memory_order_relaxed);
     if (!ok) return EndEarly();
     WriteNext();
   }
 
   void OnWriteDone(bool ok) override {
     HEADEYE_REACTION_BEGIN(this);
+    watch_.completions.fetch_add(1, std::memory_order_relaxed);
     if (!ok) return EndEarly();
+    Delivered();
     WriteNext();
   }
 
   void OnDone() override {
     HEADEYE_REACTION_BEGIN(this);
+    if (watched_) service_->Unwatch(&watch_);
+    // The last message went with the status; it arrived unless the call
+    // was cancelled.
+    if (finishing_write_ && !context_->IsCancelled()) Delivered();
     const uint32_t generated = next_ - first_;
     const double seconds = absl::ToDoubleSeconds(absl::Now() - start_time_);
     const std::string code(absl::StatusCodeToString(outcome_.code()));
@@ -178,7 +191,7 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
            {"ms", seconds * 1e3}});
     }
     service_->metrics_.CallEnded(Encoding::kMethod, outcome_.code(), seconds);
-    if (admitted_) service_->ReleaseCall();
+    if (admitted_) service_->ReleaseCall(client_);
     delete this;
   }
 
@@ -204,6 +217,8 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     // Nothing of the stream is touched once the write has started: its
     // completion may run on another thread at once.
     const bool last = next_ == end_;
+    writing_frames_ = count;
+    finishing_write_ = last;
     HEADEYE_OPERATION_START(this);
     if (last) {
       StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
@@ -212,7 +227,30 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     }
   }
 
+  // The frames of the write that completed reached the transport: counted
+  // as delivered, the first of them timed.
+  void Delivered() {
+    service_->metrics_.FramesDelivered(writing_frames_);
+    if (!first_delivered_) {
+      first_delivered_ = true;
+      service_->metrics_.FirstFrameDelivered(
+          Encoding::kMethod, absl::ToDoubleSeconds(absl::Now() - start_time_));
+    }
+    writing_frames_ = 0;
+  }
+
   void EndEarly() {
+    if (watch_.stalled.load(std::memory_order_relaxed)) {
+      outcome_ = absl::DeadlineExceededError(absl::StrCat(
+          "ended by the server: no write completed for "
+          "--stream_stall_timeout (",
+          absl::FormatDuration(service_->options_.stream_stall_timeout),
+          "); the client stopped reading"));
+      ended_by_ = "server";
+      HEADEYE_OPERATION_START(this);
+      Finish(wire::ToGrpcStatus(outcome_));
+      return;
+    }
     outcome_ = service_->WhyCut(context_, connection_first_seen_);
     ended_by_ =
         outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
@@ -229,7 +267,17 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
   const absl::Time connection_first_seen_;
   std::string description_ = "unparsed";
   bool admitted_ = false;
+  std::string client_;
   bool refused_ = false;
+  // The stall watchdog's view of the stream (registered from Begin to
+  // OnDone).
+  HeadEyeServiceImpl::StreamWatch watch_{context_};
+  bool watched_ = false;
+  // The frames of the write outstanding, whether it carries the status, and
+  // whether a write has completed yet.
+  uint32_t writing_frames_ = 0;
+  bool finishing_write_ = false;
+  bool first_delivered_ = false;
   std::string ended_by_ = "server";
   std::optional<Clip> clip_;
   uint32_t first_ = 0;

@@ -36,6 +36,16 @@ ABSL_FLAG(int, max_concurrent_streams,
 ABSL_FLAG(int, max_calls_total, headeye::server::kDefaultMaxCallsTotal,
           "headeye.v1 calls in flight at once over all connections; one more "
           "is refused with RESOURCE_EXHAUSTED. [1, 2147483647].");
+ABSL_FLAG(int, max_calls_per_client, headeye::server::kDefaultMaxCallsPerClient,
+          "Of --max_calls_total, the most one client (peer address, or its "
+          "mTLS identity) may hold; one more is refused with "
+          "RESOURCE_EXHAUSTED and a retry hint. 0 = a quarter of "
+          "--max_calls_total (at least 1). [0, 2147483647].");
+ABSL_FLAG(absl::Duration, stream_stall_timeout,
+          headeye::server::kDefaultStreamStallTimeout,
+          "A stream none of whose writes completes for this long (the client "
+          "stopped reading) is cancelled and its slot freed, e.g. 30s; 0 = "
+          "never.");
 ABSL_FLAG(int, max_receive_message_bytes,
           headeye::server::kDefaultMaxReceiveMessageBytes,
           "Largest request message accepted, bytes; a bigger one is refused "
@@ -249,6 +259,8 @@ int main(int argc, char** argv) {
   options.listen = absl::GetFlag(FLAGS_listen);
   options.max_concurrent_streams = absl::GetFlag(FLAGS_max_concurrent_streams);
   options.max_calls_total = absl::GetFlag(FLAGS_max_calls_total);
+  options.max_calls_per_client = absl::GetFlag(FLAGS_max_calls_per_client);
+  options.stream_stall_timeout = absl::GetFlag(FLAGS_stream_stall_timeout);
   options.max_receive_message_bytes =
       absl::GetFlag(FLAGS_max_receive_message_bytes);
   options.memory_quota_mib = absl::GetFlag(FLAGS_memory_quota_mib);

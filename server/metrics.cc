@@ -97,13 +97,7 @@ void Metrics::CallStarted(Method method) {
   }
 }
 
-void Metrics::CallEnded(Method method, absl::StatusCode code, double seconds) {
-  const int m = static_cast<int>(method);
-  const int c = static_cast<int>(code);
-  if (c >= 0 && c < kCodeCount) {
-    calls_[m][c].fetch_add(1, std::memory_order_relaxed);
-  }
-  Histogram& h = latency_[m];
+void Metrics::Observe(Histogram& h, double seconds) {
   size_t bucket = 0;
   while (bucket < kLatencyBuckets.size() && seconds > kLatencyBuckets[bucket]) {
     ++bucket;
@@ -112,6 +106,37 @@ void Metrics::CallEnded(Method method, absl::StatusCode code, double seconds) {
   h.sum_nanos.fetch_add(static_cast<uint64_t>(std::llround(seconds * 1e9)),
                         std::memory_order_relaxed);
   h.count.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Metrics::RenderHistogram(const std::string& name,
+                              const std::array<Histogram, kMethodCount>& all,
+                              bool streams_only, std::string* out) {
+  for (int m = 0; m < kMethodCount; ++m) {
+    if (streams_only && static_cast<Method>(m) == Method::kPlan) continue;
+    const Histogram& h = all[m];
+    const std::string method(MethodName(static_cast<Method>(m)));
+    uint64_t cumulative = 0;
+    for (size_t b = 0; b <= kLatencyBuckets.size(); ++b) {
+      cumulative += h.buckets[b].load(std::memory_order_relaxed);
+      absl::StrAppend(
+          out, name, "_bucket{method=\"", method, "\",le=\"",
+          b < kLatencyBuckets.size() ? Value(kLatencyBuckets[b]) : "+Inf",
+          "\"} ", cumulative, "\n");
+    }
+    absl::StrAppend(out, name, "_sum{method=\"", method, "\"} ",
+                    Value(h.sum_nanos.load(std::memory_order_relaxed) * 1e-9),
+                    "\n", name, "_count{method=\"", method, "\"} ", cumulative,
+                    "\n");
+  }
+}
+
+void Metrics::CallEnded(Method method, absl::StatusCode code, double seconds) {
+  const int m = static_cast<int>(method);
+  const int c = static_cast<int>(code);
+  if (c >= 0 && c < kCodeCount) {
+    calls_[m][c].fetch_add(1, std::memory_order_relaxed);
+  }
+  Observe(latency_[m], seconds);
   in_flight_[m].fetch_sub(1, std::memory_order_relaxed);
   if (method != Method::kPlan) {
     streams_in_flight_.fetch_sub(1, std::memory_order_relaxed);
@@ -126,6 +151,30 @@ void Metrics::FramesSent(uint64_t frames, size_t bytes) {
 void Metrics::FrameSent(size_t bytes) {
   frames_sent_.fetch_add(1, std::memory_order_relaxed);
   bytes_sent_.fetch_add(bytes, std::memory_order_relaxed);
+}
+
+void Metrics::FramesDelivered(uint64_t frames) {
+  frames_delivered_.fetch_add(frames, std::memory_order_relaxed);
+}
+
+void Metrics::FirstFrameDelivered(Method method, double seconds) {
+  Observe(first_frame_[static_cast<int>(method)], seconds);
+}
+
+void Metrics::StreamStalled() {
+  stalled_streams_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Metrics::ClientRefused(absl::string_view client) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = refused_by_client_.find(client);
+  if (it != refused_by_client_.end()) {
+    ++it->second;
+  } else if (refused_by_client_.size() < kMaxClientLabels) {
+    refused_by_client_.emplace(std::string(client), 1);
+  } else {
+    ++refused_by_client_["other"];
+  }
 }
 
 void Metrics::ResponseSent(size_t bytes) {
@@ -180,28 +229,27 @@ std::string Metrics::Render() const {
   Header(&out, "headeye_call_duration_seconds", "histogram",
          "Time from a call's start to its end (the last frame written for "
          "Synthesize), seconds.");
-  for (int m = 0; m < kMethodCount; ++m) {
-    const Histogram& h = latency_[m];
-    const std::string method(MethodName(static_cast<Method>(m)));
-    uint64_t cumulative = 0;
-    for (size_t b = 0; b <= kLatencyBuckets.size(); ++b) {
-      cumulative += h.buckets[b].load(std::memory_order_relaxed);
-      absl::StrAppend(
-          &out, "headeye_call_duration_seconds_bucket{method=\"", method,
-          "\",le=\"",
-          b < kLatencyBuckets.size() ? Value(kLatencyBuckets[b]) : "+Inf",
-          "\"} ", cumulative, "\n");
-    }
-    absl::StrAppend(&out, "headeye_call_duration_seconds_sum{method=\"", method,
-                    "\"} ",
-                    Value(h.sum_nanos.load(std::memory_order_relaxed) * 1e-9),
-                    "\n", "headeye_call_duration_seconds_count{method=\"",
-                    method, "\"} ", cumulative, "\n");
-  }
+  RenderHistogram("headeye_call_duration_seconds", latency_,
+                  /*streams_only=*/false, &out);
   Header(&out, "headeye_frames_sent_total", "counter",
          "Frames handed to gRPC over all Synthesize calls.");
   absl::StrAppend(&out, "headeye_frames_sent_total ",
                   frames_sent_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_frames_delivered_total", "counter",
+         "Frames whose write completed (they reached the transport), over "
+         "all streaming calls.");
+  absl::StrAppend(&out, "headeye_frames_delivered_total ",
+                  frames_delivered_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_time_to_first_frame_seconds", "histogram",
+         "Time from a streaming call's start to its first write's "
+         "completion, seconds.");
+  RenderHistogram("headeye_time_to_first_frame_seconds", first_frame_,
+                  /*streams_only=*/true, &out);
+  Header(&out, "headeye_stalled_streams_total", "counter",
+         "Streams the server cancelled because no write completed for "
+         "--stream_stall_timeout.");
+  absl::StrAppend(&out, "headeye_stalled_streams_total ",
+                  stalled_streams_.load(std::memory_order_relaxed), "\n");
   Header(&out, "headeye_response_bytes_sent_total", "counter",
          "Serialized response message bytes (without gRPC and HTTP/2 "
          "framing).");
@@ -232,6 +280,13 @@ std::string Metrics::Render() const {
     for (const auto& [limit, n] : rejected_by_limit_) {
       absl::StrAppend(&out, "headeye_limit_rejections_total{limit=\"",
                       EscapeLabel(limit), "\"} ", n, "\n");
+    }
+    Header(&out, "headeye_client_refusals_total", "counter",
+           "Calls refused by --max_calls_per_client, by client (peer "
+           "address or mTLS identity; past the first few, \"other\").");
+    for (const auto& [client, n] : refused_by_client_) {
+      absl::StrAppend(&out, "headeye_client_refusals_total{client=\"",
+                      EscapeLabel(client), "\"} ", n, "\n");
     }
   }
   Header(&out, "headeye_log_lines_dropped_total", "counter",

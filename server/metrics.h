@@ -10,6 +10,16 @@
 //   calls_total{method,code}             counter: calls ended, by status
 //   call_duration_seconds{method}        histogram: call start to end
 //   frames_sent_total                    counter: frames handed to gRPC
+//   frames_delivered_total               counter: frames whose write
+//                                        completed (reached the transport)
+//   time_to_first_frame_seconds{method}  histogram: call start to its
+//                                        first write's completion
+//   stalled_streams_total                counter: streams cancelled by
+//                                        --stream_stall_timeout
+//   client_refusals_total{client}        counter: calls refused by
+//                                        --max_calls_per_client, by client
+//                                        (the first kMaxClientLabels
+//                                        clients, the rest as "other")
 //   response_bytes_sent_total            counter: serialized response bytes
 //   streams_in_flight                    gauge: streaming calls running
 //   calls_in_flight                      gauge: headeye.v1 calls running
@@ -17,6 +27,8 @@
 //                                        OUT_OF_RANGE by the field named,
 //                                        "request" for an unparsable body
 //   limit_rejections_total{limit}        counter: calls refused by a limit
+//                                        (the call quota: max_calls_total,
+//                                        max_calls_per_client)
 //   log_lines_dropped_total              counter: rate-limited log lines
 //   build_info{version,grpc_version}     gauge 1
 // and process_resident_memory_bytes, process_open_fds (from /proc).
@@ -63,6 +75,13 @@ class Metrics {
   // A message of `frames` frames (a FrameChunk) of `bytes` bytes.
   void FramesSent(uint64_t frames, size_t bytes);
   void ResponseSent(size_t bytes);  // a unary response
+  // `frames` frames whose write completed.
+  void FramesDelivered(uint64_t frames);
+  // A streaming call's first write completed `seconds` after its start.
+  void FirstFrameDelivered(Method method, double seconds);
+  void StreamStalled();
+  // A call of `client` refused by its share of the call slots.
+  void ClientRefused(absl::string_view client);
   // A request refused for `field` ("angle_deg", ..., "request").
   void RequestRejected(absl::string_view field);
   // A call refused by a limit ("max_calls_total", "max_frames_per_call").
@@ -75,6 +94,16 @@ class Metrics {
   uint64_t frames_sent() const {
     return frames_sent_.load(std::memory_order_relaxed);
   }
+  uint64_t frames_delivered() const {
+    return frames_delivered_.load(std::memory_order_relaxed);
+  }
+  uint64_t stalled_streams() const {
+    return stalled_streams_.load(std::memory_order_relaxed);
+  }
+
+  // Distinct client labels of client_refusals_total; more are "other", so
+  // that clients picking new addresses cannot grow the metrics unbounded.
+  static constexpr size_t kMaxClientLabels = 32;
   uint64_t calls(Method method, absl::StatusCode code) const;
 
   // The exposition text, every metric with its HELP and TYPE lines.
@@ -88,9 +117,18 @@ class Metrics {
     std::atomic<uint64_t> sum_nanos{0};
   };
 
+  static void Observe(Histogram& h, double seconds);
+  // `name`_bucket/_sum/_count by method (without Plan if `streams_only`).
+  static void RenderHistogram(const std::string& name,
+                              const std::array<Histogram, kMethodCount>& all,
+                              bool streams_only, std::string* out);
+
   std::array<std::array<std::atomic<uint64_t>, kCodeCount>, kMethodCount>
       calls_{};
   std::array<Histogram, kMethodCount> latency_;
+  std::array<Histogram, kMethodCount> first_frame_;
+  std::atomic<uint64_t> frames_delivered_{0};
+  std::atomic<uint64_t> stalled_streams_{0};
   std::array<std::atomic<int64_t>, kMethodCount> in_flight_{};
   std::atomic<int64_t> streams_in_flight_{0};
   std::atomic<uint64_t> frames_sent_{0};
@@ -100,6 +138,7 @@ class Metrics {
   mutable std::mutex mutex_;
   std::map<std::string, uint64_t, std::less<>> rejected_by_field_;
   std::map<std::string, uint64_t, std::less<>> rejected_by_limit_;
+  std::map<std::string, uint64_t, std::less<>> refused_by_client_;
 };
 
 // GET /metrics over plain HTTP/1.1 on its own port (civetweb, two

@@ -117,6 +117,8 @@ class WithoutReflection final : public grpc::ServerBuilderOption {
 ServiceOptions ServiceOptionsFrom(const ServerOptions& options) {
   ServiceOptions service;
   service.max_calls_total = options.max_calls_total;
+  service.max_calls_per_client = options.max_calls_per_client;
+  service.stream_stall_timeout = options.stream_stall_timeout;
   service.max_frames_per_call = options.max_frames_per_call;
   service.invalid_call_logs_per_second = options.invalid_call_logs_per_second;
   service.shutdown_grace = options.shutdown_grace;

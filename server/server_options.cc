@@ -66,6 +66,18 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
       !s.ok()) {
     return s;
   }
+  if (absl::Status s =
+          CheckIntRange("--max_calls_per_client", options.max_calls_per_client,
+                        0, std::numeric_limits<int32_t>::max());
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s =
+          CheckDuration("--stream_stall_timeout", options.stream_stall_timeout,
+                        absl::Milliseconds(1), /*zero_allowed=*/true, "30s");
+      !s.ok()) {
+    return s;
+  }
   if (absl::Status s = CheckIntRange(
           "--max_receive_message_bytes", options.max_receive_message_bytes,
           kMinMaxReceiveMessageBytes, kMaxMaxReceiveMessageBytes);

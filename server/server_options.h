@@ -37,6 +37,12 @@ inline constexpr int kMaxMaxConcurrentStreams =
 // gRPC began resetting streams past about 475 held streams
 // (docs/reliability.md); 250 stays clear of both and of the pod's 256 Mi.
 inline constexpr int kDefaultMaxCallsTotal = 250;
+// --max_calls_per_client: the most of those one client (peer address, or
+// mTLS identity) may hold; 0 = a quarter of --max_calls_total, at least 1.
+inline constexpr int kDefaultMaxCallsPerClient = 0;
+// --stream_stall_timeout: a stream none of whose writes completes for this
+// long (its reader stopped) is cancelled and its slot freed; 0 = never.
+inline constexpr absl::Duration kDefaultStreamStallTimeout = absl::Seconds(30);
 // --max_receive_message_bytes: the largest request accepted. A GazeRequest
 // is at most 45 bytes plus its model name; a GazeScript holds up to 10,000
 // targets of at most 38 bytes each, so a script one target over the cap
@@ -126,6 +132,11 @@ struct ServerOptions {
   int max_concurrent_streams = kDefaultMaxConcurrentStreams;
   // headeye.v1 calls in flight over all connections, [1, 2^31 - 1].
   int max_calls_total = kDefaultMaxCallsTotal;
+  // Of those, the most one client may hold, [0, 2^31 - 1]; 0 = the default
+  // share (ServiceOptions::max_calls_per_client).
+  int max_calls_per_client = kDefaultMaxCallsPerClient;
+  // 0 (never) or [1ms, 596h]: how long a stream's write may stay pending.
+  absl::Duration stream_stall_timeout = kDefaultStreamStallTimeout;
   // Largest request message in bytes, [256, 64 MiB].
   int max_receive_message_bytes = kDefaultMaxReceiveMessageBytes;
   // gRPC ResourceQuota: memory in MiB, [1, 1048576]; threads, [4, 65536].

@@ -3,6 +3,7 @@
 
 #include "server/service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
@@ -10,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/cord.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
@@ -29,6 +31,8 @@ namespace {
 constexpr char kRequestBodyField[] = "request";
 // The limit a script longer than --max_frames_per_call names.
 constexpr char kFrameCapLimit[] = "max_frames_per_call";
+// The limit a client past its share of the call slots names.
+constexpr char kCallShareLimit[] = "max_calls_per_client";
 
 // The request as logged: every field, numbers in shortest round-trip form
 // so a logged request can be replayed exactly.
@@ -81,6 +85,11 @@ absl::Status ParseBody(const grpc::ByteBuffer& raw, const char* malformed,
   return absl::OkStatus();
 }
 
+// Set on the stall watchdog's thread: a stream whose last reaction runs
+// inline in the watchdog's TryCancel unregisters without the lock the
+// watchdog holds.
+thread_local bool tl_on_watchdog = false;
+
 double SecondsSince(absl::Time start) {
   return absl::ToDoubleSeconds(absl::Now() - start);
 }
@@ -94,20 +103,122 @@ std::string DroppedNote(uint64_t dropped) {
 
 }  // namespace
 
+int CallsPerClient(const ServiceOptions& options) {
+  if (options.max_calls_per_client > 0) {
+    return std::min(options.max_calls_per_client, options.max_calls_total);
+  }
+  return std::max(1, options.max_calls_total / kDefaultCallShareDivisor);
+}
+
+std::string ClientOf(const grpc::ServerContextBase& context) {
+  const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
+  if (auth != nullptr && auth->IsPeerAuthenticated()) {
+    const std::vector<grpc::string_ref> identity = auth->GetPeerIdentity();
+    if (!identity.empty()) {
+      return absl::StrCat(
+          "x509:", absl::string_view(identity[0].data(), identity[0].size()));
+    }
+  }
+  std::string peer = context.peer();
+  // "ipv4:10.1.2.3:5678", "ipv6:[::1]:5678": the port is what follows the
+  // last colon; each connection of one host has its own.
+  if (absl::StartsWith(peer, "ipv4:") || absl::StartsWith(peer, "ipv6:")) {
+    const size_t colon = peer.rfind(':');
+    if (colon > 5 && colon + 1 < peer.size() &&
+        peer.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+      peer.resize(colon);
+    }
+  }
+  return peer;
+}
+
 HeadEyeServiceImpl::HeadEyeServiceImpl(const ModelTables& tables,
                                        const ServiceOptions& options)
     : owned_models_(std::make_unique<ModelRegistry>(tables)),
       models_(owned_models_.get()),
       options_(options),
-      failed_call_logs_(options.invalid_call_logs_per_second) {}
+      failed_call_logs_(options.invalid_call_logs_per_second),
+      calls_per_client_(CallsPerClient(options)) {
+  StartWatchdog();
+}
 
 HeadEyeServiceImpl::HeadEyeServiceImpl(const ModelRegistry* models,
                                        const ServiceOptions& options)
     : models_(models),
       options_(options),
-      failed_call_logs_(options.invalid_call_logs_per_second) {}
+      failed_call_logs_(options.invalid_call_logs_per_second),
+      calls_per_client_(CallsPerClient(options)) {
+  StartWatchdog();
+}
+
+void HeadEyeServiceImpl::StartWatchdog() {
+  if (options_.stream_stall_timeout <= absl::ZeroDuration()) return;
+  watchdog_ = std::thread([this] { RunStallWatchdog(); });
+}
+
+void HeadEyeServiceImpl::RunStallWatchdog() {
+  tl_on_watchdog = true;
+  const absl::Duration timeout = options_.stream_stall_timeout;
+  // A stall is seen between one and 1.125 timeouts after the last
+  // completion.
+  const absl::Duration period =
+      std::clamp(timeout / 8, absl::Milliseconds(10), absl::Seconds(1));
+  std::unique_lock<std::mutex> lock(watch_mutex_);
+  std::vector<StreamWatch*> stalled;
+  while (!watch_stop_) {
+    watch_wake_.wait_for(lock, absl::ToChronoNanoseconds(period));
+    if (watch_stop_) break;
+    const absl::Time now = absl::Now();
+    stalled.clear();
+    for (StreamWatch* watch : watches_) {
+      const uint64_t done = watch->completions.load(std::memory_order_relaxed);
+      if (done != watch->seen) {
+        watch->seen = done;
+        watch->seen_at = now;
+      } else if (now - watch->seen_at >= timeout &&
+                 !watch->stalled.load(std::memory_order_relaxed)) {
+        stalled.push_back(watch);
+      }
+    }
+    // TryCancel may run the stream's reactions, its OnDone included, on
+    // this thread at once; OnDone unregisters (Unwatch, lock-free here),
+    // so each watch is checked to be still registered before it is used.
+    for (StreamWatch* watch : stalled) {
+      if (watches_.count(watch) == 0) continue;
+      watch->stalled.store(true, std::memory_order_relaxed);
+      metrics_.StreamStalled();
+      watch->context->TryCancel();
+    }
+  }
+}
+
+void HeadEyeServiceImpl::Watch(StreamWatch* watch) {
+  if (!watchdog_.joinable()) return;
+  std::lock_guard<std::mutex> lock(watch_mutex_);
+  watch->seen = watch->completions.load(std::memory_order_relaxed);
+  watch->seen_at = absl::Now();
+  watches_.insert(watch);
+}
+
+void HeadEyeServiceImpl::Unwatch(StreamWatch* watch) {
+  if (!watchdog_.joinable()) return;
+  if (tl_on_watchdog) {  // The watchdog holds watch_mutex_.
+    watches_.erase(watch);
+    return;
+  }
+  std::lock_guard<std::mutex> lock(watch_mutex_);
+  watches_.erase(watch);
+}
 
 HeadEyeServiceImpl::~HeadEyeServiceImpl() {
+  if (watchdog_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(watch_mutex_);
+      watch_stop_ = true;
+    }
+    watch_wake_.notify_all();
+    watchdog_.join();
+  }
   if (const uint64_t dropped = failed_call_logs_.TakeDropped(); dropped > 0) {
     Log(spdlog::level::warn,
         absl::StrCat(dropped,
@@ -117,23 +228,47 @@ HeadEyeServiceImpl::~HeadEyeServiceImpl() {
   }
 }
 
-absl::Status HeadEyeServiceImpl::CallLimitError() const {
-  return absl::ResourceExhaustedError(absl::StrCat(
-      "the server is at its limit of ", options_.max_calls_total,
-      " calls in flight (--max_calls_total); retry later, with backoff"));
-}
-
-bool HeadEyeServiceImpl::AdmitCall() {
-  if (calls_in_flight_.fetch_add(1, std::memory_order_relaxed) >=
-      options_.max_calls_total) {
-    calls_in_flight_.fetch_sub(1, std::memory_order_relaxed);
-    return false;
+absl::Status HeadEyeServiceImpl::AdmitCall(const std::string& client,
+                                           grpc::ServerContextBase* context) {
+  const int64_t retry_ms = absl::ToInt64Milliseconds(kCallRefusalRetryAfter);
+  absl::Status refusal;
+  {
+    std::lock_guard<std::mutex> lock(calls_mutex_);
+    if (calls_in_flight_ >= options_.max_calls_total) {
+      refusal = absl::ResourceExhaustedError(absl::StrCat(
+          "the server is at its limit of ", options_.max_calls_total,
+          " calls in flight (--max_calls_total); retry after ", retry_ms,
+          " ms, with backoff"));
+    } else {
+      auto held = calls_by_client_.find(client);
+      if (held == calls_by_client_.end() || held->second < calls_per_client_) {
+        if (held == calls_by_client_.end()) {
+          held = calls_by_client_.emplace(client, 0).first;
+        }
+        ++held->second;
+        ++calls_in_flight_;
+        return absl::OkStatus();
+      }
+      refusal = absl::ResourceExhaustedError(absl::StrCat(
+          "client ", client, " holds ", held->second,
+          " calls in flight, its share of the server's ",
+          options_.max_calls_total, " (--max_calls_per_client); retry after ",
+          retry_ms, " ms, once one of its calls has ended"));
+      refusal.SetPayload(kFieldPayloadUrl, absl::Cord(kCallShareLimit));
+    }
   }
-  return true;
+  if (InvalidField(refusal) == kCallShareLimit) metrics_.ClientRefused(client);
+  context->AddTrailingMetadata(kRetryPushbackKey, absl::StrCat(retry_ms));
+  return refusal;
 }
 
-void HeadEyeServiceImpl::ReleaseCall() {
-  calls_in_flight_.fetch_sub(1, std::memory_order_relaxed);
+void HeadEyeServiceImpl::ReleaseCall(const std::string& client) {
+  std::lock_guard<std::mutex> lock(calls_mutex_);
+  --calls_in_flight_;
+  auto held = calls_by_client_.find(client);
+  if (held != calls_by_client_.end() && --held->second == 0) {
+    calls_by_client_.erase(held);
+  }
 }
 
 absl::Time HeadEyeServiceImpl::ConnectionFirstSeen(const std::string& peer) {
@@ -258,11 +393,12 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* HeadEyeServiceImpl::Synthesize(
     return stream;
   }
   stream->set_description(DescribeRequest(request));
-  if (!AdmitCall()) {
-    stream->Fail(CallLimitError());
+  const std::string client = ClientOf(*context);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
     return stream;
   }
-  stream->set_admitted();
+  stream->set_admitted(client);
   absl::StatusOr<Clip> clip = ShiftClip(request);
   const absl::Status status =
       clip.ok() ? clip->CheckStartFrame(request.start_frame()) : clip.status();
@@ -285,11 +421,12 @@ HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
     return stream;
   }
   stream->set_description(DescribeScript(request));
-  if (!AdmitCall()) {
-    stream->Fail(CallLimitError());
+  const std::string client = ClientOf(*context);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
     return stream;
   }
-  stream->set_admitted();
+  stream->set_admitted(client);
   // The script's fields, then frames_per_chunk, start_frame and the frame
   // cap: the order the contract's error table is checked in.
   absl::StatusOr<Clip> clip = ScriptClip(request);
@@ -330,10 +467,12 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
       ParseBody(*raw, kMalformedRequestMessage, &request);
   const std::string description =
       parsed.ok() ? DescribeRequest(request) : "unparsed";
-  const bool admitted = parsed.ok() && AdmitCall();
-  const absl::StatusOr<Clip> clip = !parsed.ok() ? parsed
-                                    : admitted   ? ShiftClip(request)
-                                                 : CallLimitError();
+  const std::string client = ClientOf(*context);
+  const absl::Status admission =
+      parsed.ok() ? AdmitCall(client, context) : parsed;
+  const bool admitted = parsed.ok() && admission.ok();
+  const absl::StatusOr<Clip> clip =
+      admitted ? ShiftClip(request) : absl::StatusOr<Clip>(admission);
   const absl::Status status = clip.status();
   const std::string code(absl::StatusCodeToString(status.code()));
   if (clip.ok()) {
@@ -373,7 +512,7 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
          {"ms", SecondsSince(start) * 1e3}});
     AttachField(context, status);
   }
-  if (admitted) ReleaseCall();
+  if (admitted) ReleaseCall(client);
   metrics_.CallEnded(Method::kPlan, status.code(), SecondsSince(start));
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(wire::ToGrpcStatus(status));

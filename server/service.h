@@ -17,11 +17,15 @@
 #define HEADEYE_SERVER_SERVICE_H_
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
@@ -40,6 +44,16 @@ namespace headeye::server {
 // ServerOptions (same meanings and defaults).
 struct ServiceOptions {
   int max_calls_total = kDefaultMaxCallsTotal;
+  // The most of max_calls_total one client may hold at once, [1,
+  // max_calls_total]; 0 = kDefaultCallShareDivisor's share,
+  // max(1, max_calls_total / 4), so that one client cannot take every slot.
+  // A client is its peer address without the port, or under mutual TLS the
+  // identity its certificate proves (ClientOf).
+  int max_calls_per_client = 0;
+  // A stream none of whose writes has completed for this long (the client
+  // stopped reading, and flow control holds the server) is cancelled by the
+  // server and its slot freed; 0 = never.
+  absl::Duration stream_stall_timeout = kDefaultStreamStallTimeout;
   uint32_t max_frames_per_call = kDefaultMaxFramesPerCall;
   int invalid_call_logs_per_second = kDefaultInvalidCallLogsPerSecond;
   // Only to name why the server cut a call (the log line and its code).
@@ -47,6 +61,25 @@ struct ServiceOptions {
   absl::Duration max_connection_age = kDefaultMaxConnectionAge;
   absl::Duration max_connection_age_grace = kDefaultMaxConnectionAgeGrace;
 };
+
+// The share of max_calls_total a client may hold when max_calls_per_client
+// is 0: a quarter, so at least three others find room beside it.
+inline constexpr int kDefaultCallShareDivisor = 4;
+// The retry hint of a call refused for a slot (RESOURCE_EXHAUSTED), in the
+// trailing metadata under kRetryPushbackKey (gRPC's own retry policy reads
+// it) and in the message.
+inline constexpr absl::Duration kCallRefusalRetryAfter = absl::Seconds(1);
+inline constexpr char kRetryPushbackKey[] = "grpc-retry-pushback-ms";
+
+// The slots one client may hold under `options` (max_calls_per_client, or
+// its default for 0).
+int CallsPerClient(const ServiceOptions& options);
+
+// Who a call counts against for max_calls_per_client: under mutual TLS
+// "x509:" and the identity the client's certificate proves; otherwise the
+// peer without its port ("ipv4:10.1.2.3", "ipv6:[::1]"; other transports
+// as gRPC names them).
+std::string ClientOf(const grpc::ServerContextBase& context);
 
 // The message a body that does not parse gets (INVALID_ARGUMENT).
 inline constexpr char kMalformedRequestMessage[] =
@@ -139,11 +172,28 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   absl::StatusOr<Clip> ShiftClip(const v1::GazeRequest& request) const;
   absl::StatusOr<Clip> ScriptClip(const v1::GazeScript& script) const;
 
-  // Counts a call in; false (and not counted) past max_calls_total.
-  bool AdmitCall();
-  // The refusal past max_calls_total.
-  absl::Status CallLimitError() const;
-  void ReleaseCall();
+  // Counts a call of `client` in: OK, or RESOURCE_EXHAUSTED (and not
+  // counted) past max_calls_total or the client's share, with the retry
+  // hint added to `context`'s trailing metadata.
+  absl::Status AdmitCall(const std::string& client,
+                         grpc::ServerContextBase* context);
+  void ReleaseCall(const std::string& client);
+
+  // A stream the stall watchdog looks after: the count of its completed
+  // operations, which the stream bumps and the watchdog reads.
+  struct StreamWatch {
+    explicit StreamWatch(grpc::CallbackServerContext* c) : context(c) {}
+    grpc::CallbackServerContext* const context;
+    std::atomic<uint64_t> completions{0};
+    std::atomic<bool> stalled{false};
+    // The watchdog's own, under watch_mutex_.
+    uint64_t seen = 0;
+    absl::Time seen_at;
+  };
+  void Watch(StreamWatch* watch);
+  void Unwatch(StreamWatch* watch);
+  void StartWatchdog();
+  void RunStallWatchdog();
   // Remembers when connection `peer` was first seen; returns that time.
   absl::Time ConnectionFirstSeen(const std::string& peer);
   // Why a call whose write failed ended, named from the server's side:
@@ -169,7 +219,18 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   LogRateLimiter failed_call_logs_;
   std::atomic<uint64_t> next_call_id_{1};
   std::atomic<uint64_t> frames_generated_{0};
-  std::atomic<int64_t> calls_in_flight_{0};
+  const int calls_per_client_;
+  // Calls in flight in total and by client: admission is one lock per
+  // call, not per frame.
+  std::mutex calls_mutex_;
+  int calls_in_flight_ = 0;
+  std::map<std::string, int, std::less<>> calls_by_client_;
+  // The stall watchdog: the streams in flight, a thread that scans them.
+  std::mutex watch_mutex_;
+  std::condition_variable watch_wake_;
+  bool watch_stop_ = false;
+  std::set<StreamWatch*> watches_;
+  std::thread watchdog_;
   std::atomic<bool> shutting_down_{false};
   std::mutex connections_mutex_;
   std::map<std::string, absl::Time> connection_first_seen_;

@@ -93,7 +93,10 @@ TEST(LimitsTest, A100MiBRequestCostsLessThan8MBOfServerMemory) {
 
 TEST(LimitsTest, CallsPastMaxCallsTotalAreRefusedWhileOthersRun) {
   ServerProcess server;
-  ASSERT_TRUE(server.Start({"--max_calls_total=3"}));
+  // One client (this test, on 127.0.0.1) may hold every slot here; the
+  // share per client is the fair-share suite's.
+  ASSERT_TRUE(
+      server.Start({"--max_calls_total=3", "--max_calls_per_client=3"}));
   // Three long streams on three connections, each holding after frame 0.
   struct Held {
     std::unique_ptr<v1::HeadEyeService::Stub> stub;
@@ -124,6 +127,12 @@ TEST(LimitsTest, CallsPastMaxCallsTotalAreRefusedWhileOthersRun) {
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(refused.status.error_message(),
               HasSubstr("limit of 3 calls in flight (--max_calls_total)"));
+  EXPECT_THAT(refused.status.error_message(), HasSubstr("retry after 1000 ms"));
+  {
+    auto pushback = refused.trailers.find("grpc-retry-pushback-ms");
+    ASSERT_NE(pushback, refused.trailers.end());
+    EXPECT_EQ(pushback->second, "1000");
+  }
   EXPECT_TRUE(refused.frames.empty());
   {
     grpc::ClientContext context;

@@ -121,6 +121,11 @@ TEST_F(MetricsTest, CountersMoveExactlyWithTheCalls) {
             1);
   EXPECT_EQ(delta("headeye_calls_total{code=INVALID_ARGUMENT,method=Plan}"), 1);
   EXPECT_EQ(delta("headeye_frames_sent_total{}"), 242);
+  // Every frame was read, so every write completed.
+  EXPECT_EQ(delta("headeye_frames_delivered_total{}"), 242);
+  EXPECT_EQ(
+      delta("headeye_time_to_first_frame_seconds_count{method=Synthesize}"), 2);
+  EXPECT_EQ(delta("headeye_stalled_streams_total{}"), 0);
   EXPECT_EQ(delta("headeye_response_bytes_sent_total{}"), bytes);
   EXPECT_EQ(delta("headeye_rejected_requests_total{field=angle_deg}"), 1);
   EXPECT_EQ(delta("headeye_rejected_requests_total{field=start_frame}"), 1);
