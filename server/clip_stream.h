@@ -147,8 +147,14 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     HEADEYE_REACTION_BEGIN(this);
     if (watched_) service_->Unwatch(&watch_);
     // The last message went with the status; it arrived unless the call
-    // was cancelled.
-    if (finishing_write_ && !context_->IsCancelled()) Delivered();
+    // was cancelled meanwhile, which is then why the call ended.
+    if (finishing_write_) {
+      if (!context_->IsCancelled()) {
+        Delivered();
+      } else if (outcome_.ok()) {
+        SetCutOutcome();
+      }
+    }
     const uint32_t generated = next_ - first_;
     const double seconds = absl::ToDoubleSeconds(absl::Now() - start_time_);
     const std::string code(absl::StatusCodeToString(outcome_.code()));
@@ -202,16 +208,22 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     const uint32_t count =
         std::min<uint32_t>(static_cast<uint32_t>(frames_.size()), end_ - next_);
     const absl::Span<Frame> frames(frames_.data(), count);
-    clip_->Evaluate(next_, frames);
-    // Encoded straight from the frames into gRPC's slice, which gRPC frees
-    // once written.
-    grpc::Slice slice(Encoding::MaxBytes(count));
+    // One frame by index costs less than a batch of one.
+    if (count == 1) {
+      frames_[0] = clip_->EvaluateFrame(next_);
+    } else {
+      clip_->Evaluate(next_, frames);
+    }
+    // Encoded straight from the frames into gRPC's slice, cut to the bytes
+    // written, which gRPC frees once written.
+    grpc_slice slice = grpc_slice_malloc(Encoding::MaxBytes(count));
     const size_t length = Encoding::Encode(
-        frames, reinterpret_cast<char*>(const_cast<uint8_t*>(slice.begin())));
+        frames, reinterpret_cast<char*>(GRPC_SLICE_START_PTR(slice)));
+    GRPC_SLICE_SET_LENGTH(slice, length);
     next_ += count;
     ++messages_;
     service_->frames_generated_.fetch_add(count, std::memory_order_relaxed);
-    grpc::Slice encoded = slice.sub(0, length);
+    grpc::Slice encoded(slice, grpc::Slice::STEAL_REF);
     buffer_ = grpc::ByteBuffer(&encoded, 1);
     service_->metrics_.FramesSent(count, length);
     // Nothing of the stream is touched once the write has started: its
@@ -239,7 +251,9 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     writing_frames_ = 0;
   }
 
-  void EndEarly() {
+  // Why an operation failed: the stall watchdog's cancel, or WhyCut's
+  // reason.
+  void SetCutOutcome() {
     if (watch_.stalled.load(std::memory_order_relaxed)) {
       outcome_ = absl::DeadlineExceededError(absl::StrCat(
           "ended by the server: no write completed for "
@@ -247,13 +261,15 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
           absl::FormatDuration(service_->options_.stream_stall_timeout),
           "); the client stopped reading"));
       ended_by_ = "server";
-      HEADEYE_OPERATION_START(this);
-      Finish(wire::ToGrpcStatus(outcome_));
       return;
     }
     outcome_ = service_->WhyCut(context_, connection_first_seen_);
     ended_by_ =
         outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
+  }
+
+  void EndEarly() {
+    SetCutOutcome();
     const grpc::Status status = wire::ToGrpcStatus(outcome_);
     HEADEYE_OPERATION_START(this);
     Finish(status);
