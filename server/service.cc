@@ -119,9 +119,12 @@ std::string ClientOf(const grpc::ServerContextBase& context) {
           "x509:", absl::string_view(identity[0].data(), identity[0].size()));
     }
   }
-  std::string peer = context.peer();
-  // "ipv4:10.1.2.3:5678", "ipv6:[::1]:5678": the port is what follows the
-  // last colon; each connection of one host has its own.
+  return ClientOfPeer(context.peer());
+}
+
+std::string ClientOfPeer(std::string peer) {
+  // "ipv4:10.1.2.3:5678", "ipv6:%5B::1%5D:5678": the port is what follows
+  // the last colon; each connection of one host has its own.
   if (absl::StartsWith(peer, "ipv4:") || absl::StartsWith(peer, "ipv6:")) {
     const size_t colon = peer.rfind(':');
     if (colon > 5 && colon + 1 < peer.size() &&

@@ -80,6 +80,9 @@ int CallsPerClient(const ServiceOptions& options);
 // peer without its port ("ipv4:10.1.2.3", "ipv6:[::1]"; other transports
 // as gRPC names them).
 std::string ClientOf(const grpc::ServerContextBase& context);
+// The peer part of ClientOf: `peer` (grpc::ServerContext::peer()) without
+// the port of an ipv4: or ipv6: address; anything else as it is.
+std::string ClientOfPeer(std::string peer);
 
 // The message a body that does not parse gets (INVALID_ARGUMENT).
 inline constexpr char kMalformedRequestMessage[] =

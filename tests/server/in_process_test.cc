@@ -17,6 +17,7 @@
 #include "headeye/model/plan.h"
 #include "proto/wire.h"
 #include "server/server.h"
+#include "server/service.h"
 #include "tests/server/server_test_util.h"
 #include "tests/support/tolerance.h"
 
@@ -164,5 +165,32 @@ TEST(InProcessServerTest, BadOptionsAndBusyPortsAreReported) {
 
 // The CLI's remote back end gives exactly the local back end's frames and
 // plan.
+// Who a call counts against: the host, not the connection.
+TEST(ClientOfPeerTest, DropsThePortOfAnAddressOnly) {
+  EXPECT_EQ(server::ClientOfPeer("ipv4:127.0.0.1:5678"), "ipv4:127.0.0.1");
+  EXPECT_EQ(server::ClientOfPeer("ipv4:10.1.2.3:1"), "ipv4:10.1.2.3");
+  EXPECT_EQ(server::ClientOfPeer("ipv6:%5B::1%5D:34148"), "ipv6:%5B::1%5D");
+  EXPECT_EQ(server::ClientOfPeer("ipv6:[2001:db8::7]:443"),
+            "ipv6:[2001:db8::7]");
+  // Nothing to drop: no port, or no address with a port.
+  EXPECT_EQ(server::ClientOfPeer("ipv6:%5B::1%5D"), "ipv6:%5B::1%5D");
+  EXPECT_EQ(server::ClientOfPeer("ipv4:127.0.0.1:"), "ipv4:127.0.0.1:");
+  EXPECT_EQ(server::ClientOfPeer("unix:/run/headeye.sock"),
+            "unix:/run/headeye.sock");
+  EXPECT_EQ(server::ClientOfPeer(""), "");
+}
+
+TEST(CallsPerClientTest, DefaultIsAQuarterAtLeastOneAndNeverPastTheTotal) {
+  server::ServiceOptions options;
+  options.max_calls_total = 250;
+  EXPECT_EQ(server::CallsPerClient(options), 62);
+  options.max_calls_total = 3;
+  EXPECT_EQ(server::CallsPerClient(options), 1);
+  options.max_calls_per_client = 2;
+  EXPECT_EQ(server::CallsPerClient(options), 2);
+  options.max_calls_per_client = 1000;
+  EXPECT_EQ(server::CallsPerClient(options), 3);
+}
+
 }  // namespace
 }  // namespace headeye
