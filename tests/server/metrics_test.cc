@@ -10,6 +10,7 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -42,8 +43,12 @@ using Samples = std::map<std::string, double>;
 
 class MetricsTest : public ::testing::Test {
  protected:
+  virtual std::vector<std::string> Flags() const {
+    return {"--metrics_listen=127.0.0.1:0"};
+  }
+
   void SetUp() override {
-    ASSERT_TRUE(server_.Start({"--metrics_listen=127.0.0.1:0"}));
+    ASSERT_TRUE(server_.Start(Flags()));
     // The port file can appear before the start-up line has been read.
     ASSERT_TRUE(
         server_.process().WaitForStderr("/metrics;", milliseconds(5000)));
@@ -163,6 +168,63 @@ TEST_F(MetricsTest, InFlightGaugeSeesAHeldStream) {
   const Samples after = Scrape();
   EXPECT_EQ(Get(after, "headeye_calls_total{code=CANCELLED,method=Synthesize}"),
             1);
+}
+
+// One slot per client and a one-second stall timeout: a held, unread
+// stream makes the next call a share refusal, then is cut by the watchdog.
+class HostileLoadMetricsTest : public MetricsTest {
+ protected:
+  std::vector<std::string> Flags() const override {
+    return {"--metrics_listen=127.0.0.1:0", "--max_calls_per_client=1",
+            "--stream_stall_timeout=1s"};
+  }
+};
+
+TEST_F(HostileLoadMetricsTest, ShareRefusalsAndStallsAreCounted) {
+  const Samples before = Scrape();
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  auto stub = v1::HeadEyeService::NewStub(server_.NewChannel(args));
+  grpc::ClientContext context;
+  auto reader = stub->Synthesize(&context, MakeRequest(30, 60, 1000));
+  v1::HeadEyeFrame frame;
+  ASSERT_TRUE(reader->Read(&frame));
+  EXPECT_EQ(ReadStream(*stub, MakeRequest(55, 2, 60)).status.error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  double stalled = 0;
+  Samples after;
+  for (int i = 0; i < 100 && stalled == 0; ++i) {
+    std::this_thread::sleep_for(milliseconds(50));
+    after = Scrape();
+    stalled = Get(after, "headeye_stalled_streams_total{}");
+  }
+  EXPECT_EQ(stalled, 1);
+  const auto delta = [&](const std::string& key) {
+    return Get(after, key) - Get(before, key);
+  };
+  EXPECT_EQ(delta("headeye_limit_rejections_total{limit=max_calls_per_client}"),
+            1);
+  EXPECT_EQ(delta("headeye_client_refusals_total{client=ipv4:127.0.0.1}"), 1);
+  // The held stream's first write completed, the rest of the clip did not.
+  EXPECT_EQ(
+      delta("headeye_time_to_first_frame_seconds_count{method=Synthesize}"), 1);
+  const double delivered = delta("headeye_frames_delivered_total{}");
+  EXPECT_GE(delivered, 1);
+  EXPECT_LT(delivered, delta("headeye_frames_sent_total{}"));
+  EXPECT_LT(delivered, 60001);
+  // The slot is back once the call has ended (DEADLINE_EXCEEDED, the
+  // server's).
+  double ended = 0;
+  for (int i = 0; i < 100 && ended == 0; ++i) {
+    ended =
+        Get(Scrape(),
+            "headeye_calls_total{code=DEADLINE_EXCEEDED,method=Synthesize}");
+    if (ended == 0) std::this_thread::sleep_for(milliseconds(50));
+  }
+  EXPECT_EQ(ended, 1);
+  EXPECT_TRUE(ReadStream(*stub, MakeRequest(55, 2, 60)).status.ok());
+  context.TryCancel();
+  reader->Finish();
 }
 
 TEST_F(MetricsTest, OnlyMetricsIsServed) {
