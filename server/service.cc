@@ -253,10 +253,10 @@ absl::Status HeadEyeServiceImpl::AdmitCall(const std::string& client,
         return absl::OkStatus();
       }
       refusal = absl::ResourceExhaustedError(absl::StrCat(
-          "client ", client, " holds ", held->second,
-          " calls in flight, its share of the server's ",
-          options_.max_calls_total, " (--max_calls_per_client); retry after ",
-          retry_ms, " ms, once one of its calls has ended"));
+          "client ", client, " is at its share of the server's calls: ",
+          held->second, " in flight (--max_calls_per_client; ",
+          "--max_calls_total is ", options_.max_calls_total, "); retry after ",
+          retry_ms, " ms, once one of them has ended"));
       refusal.SetPayload(kFieldPayloadUrl, absl::Cord(kCallShareLimit));
     }
   }

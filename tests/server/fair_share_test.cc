@@ -88,9 +88,10 @@ TEST(FairShareTest, ClientPastItsShareIsRefusedWithARetryHintOthersServed) {
   const StreamResult refused = ReadStream(*local, MakeRequest(55, 2, 60));
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(refused.status.error_message(),
-              HasSubstr("client ipv4:127.0.0.1 holds 2 calls in flight"));
+              HasSubstr("client ipv4:127.0.0.1 is at its share of the "
+                        "server's calls: 2 in flight (--max_calls_per_client"));
   EXPECT_THAT(refused.status.error_message(),
-              HasSubstr("(--max_calls_per_client); retry after 1000 ms"));
+              HasSubstr("--max_calls_total is 4); retry after 1000 ms"));
   EXPECT_TRUE(refused.frames.empty());
   auto pushback = refused.trailers.find("grpc-retry-pushback-ms");
   ASSERT_NE(pushback, refused.trailers.end());
@@ -104,15 +105,19 @@ TEST(FairShareTest, ClientPastItsShareIsRefusedWithARetryHintOthersServed) {
     EXPECT_EQ(local->Plan(&context, MakeRequest(55, 2, 60), &plan).error_code(),
               grpc::StatusCode::RESOURCE_EXHAUSTED);
   }
-  // Another client finds the slots left: streams and plans.
+  // Another client finds the slots left. (One stream and one plan: the
+  // server frees a stream's slot once the call is done on its side, which
+  // may come just after the client has read the status.)
   auto other = StubFrom(server, "[::1]");
-  for (int i = 0; i < 3; ++i) {
-    const StreamResult served = ReadStream(*other, MakeRequest(55, 2, 60));
-    ASSERT_TRUE(served.status.ok()) << served.status.error_message();
-    EXPECT_EQ(served.frames.size(), 121u);
+  const StreamResult served = ReadStream(*other, MakeRequest(55, 2, 60));
+  ASSERT_TRUE(served.status.ok()) << served.status.error_message();
+  EXPECT_EQ(served.frames.size(), 121u);
+  {
     grpc::ClientContext context;
     v1::GazePlan plan;
-    EXPECT_TRUE(other->Plan(&context, MakeRequest(55, 2, 60), &plan).ok());
+    const grpc::Status planned =
+        other->Plan(&context, MakeRequest(55, 2, 60), &plan);
+    EXPECT_TRUE(planned.ok()) << planned.error_message();
   }
   // Once one of its calls has ended, the first client is served again.
   held[0].context->TryCancel();
@@ -148,7 +153,8 @@ TEST(FairShareTest, NeverReadStreamsOfOneClientLeaveAnotherServed) {
   for (int i = 0; i < kUnread; ++i)
     hog.push_back(StartUnread(*hog_stubs[i % 5]));
   const std::regex share_refusal(
-      "failed: RESOURCE_EXHAUSTED: client ipv4:127\\.0\\.0\\.1 holds 62 calls");
+      "failed: RESOURCE_EXHAUSTED: client ipv4:127\\.0\\.0\\.1 is at its share "
+      "of the server's calls: 62 in flight");
   // Well within the stall timeout, so the other client below runs while
   // the hog's streams are held.
   EXPECT_EQ(

@@ -39,6 +39,7 @@ class TestCertificates {
           MakeSigned("server", "ca", "headeye-server",
                      "subjectAltName=IP:127.0.0.1,DNS:localhost") &&
           MakeSigned("client", "ca", "headeye-client", "") &&
+          MakeSigned("client2", "ca", "headeye-client-2", "") &&
           MakeSigned("stranger", "other_ca", "stranger", "");
   }
   bool ok() const { return ok_; }
@@ -89,13 +90,15 @@ class TestCertificates {
 // client library; the tests build the channel directly.)
 std::shared_ptr<grpc::Channel> TlsChannel(int port, const std::string& ca_pem,
                                           const std::string& cert_pem = "",
-                                          const std::string& key_pem = "") {
+                                          const std::string& key_pem = "",
+                                          bool bdp_probe = true) {
   grpc::SslCredentialsOptions ssl;
   ssl.pem_root_certs = ca_pem;
   ssl.pem_cert_chain = cert_pem;
   ssl.pem_private_key = key_pem;
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  if (!bdp_probe) args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
   return grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
                                    grpc::SslCredentials(ssl), args);
 }
@@ -177,6 +180,45 @@ TEST(TlsTest, MutualTlsServesOnlyClientsWithACertificateFromTheClientCa) {
 
   const StreamResult plaintext = Synthesize(server.NewChannel(), request);
   EXPECT_EQ(plaintext.status.error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+// Under mutual TLS a client is the identity its certificate proves, not
+// its address: two certificates from one address have a share each.
+TEST(TlsTest, MutualTlsSharesAreByCertificateIdentity) {
+  TestCertificates certs;
+  ASSERT_TRUE(certs.ok());
+  ServerProcess server;
+  ASSERT_TRUE(
+      server.Start({"--tls_cert=" + certs.Path("server.pem"),
+                    "--tls_key=" + certs.Path("server.key"),
+                    "--tls_client_ca=" + certs.Path("ca.pem"),
+                    "--max_calls_total=4", "--max_calls_per_client=1"}));
+  const std::string ca = certs.Pem("ca.pem");
+  // The first client holds its one slot with a stream it reads no further
+  // (its 64 KiB window, without BDP probing, holds the server).
+  auto holder = v1::HeadEyeService::NewStub(
+      TlsChannel(server.port(), ca, certs.Pem("client.pem"),
+                 certs.Pem("client.key"), /*bdp_probe=*/false));
+  grpc::ClientContext context;
+  auto reader = holder->Synthesize(&context, MakeRequest(30, 60, 1000));
+  v1::HeadEyeFrame frame;
+  ASSERT_TRUE(reader->Read(&frame));
+  const StreamResult refused =
+      Synthesize(TlsChannel(server.port(), ca, certs.Pem("client.pem"),
+                            certs.Pem("client.key")),
+                 MakeRequest(55, 2, 60));
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.status.error_message(),
+              HasSubstr("client x509:headeye-client is at its share"));
+  // The second certificate, from the same address, is served.
+  const StreamResult other =
+      Synthesize(TlsChannel(server.port(), ca, certs.Pem("client2.pem"),
+                            certs.Pem("client2.key")),
+                 MakeRequest(55, 2, 60));
+  ASSERT_TRUE(other.status.ok()) << other.status.error_message();
+  EXPECT_EQ(other.frames.size(), 121u);
+  context.TryCancel();
+  reader->Finish();
 }
 
 TEST(TlsTest, BadTlsFlagsNameTheFlag) {
