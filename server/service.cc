@@ -3,21 +3,25 @@
 
 #include "server/service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/cord.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "headeye/model/frame.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/numbers.h"
 #include "headeye/model/plan.h"
+#include "headeye/model/script.h"
 #include "proto/wire.h"
-#include "server/reactor_annotations.h"
+#include "server/clip_stream.h"
 #include "spdlog/spdlog.h"
 
 namespace headeye::server {
@@ -25,6 +29,10 @@ namespace {
 
 // The field a refusal names in the metrics for a body that does not parse.
 constexpr char kRequestBodyField[] = "request";
+// The limit a script longer than --max_frames_per_call names.
+constexpr char kFrameCapLimit[] = "max_frames_per_call";
+// The limit a client past its share of the call slots names.
+constexpr char kCallShareLimit[] = "max_calls_per_client";
 
 // The request as logged: every field, numbers in shortest round-trip form
 // so a logged request can be replayed exactly.
@@ -40,9 +48,25 @@ std::string DescribeRequest(const v1::GazeRequest& request) {
       " start_frame=", request.start_frame());
 }
 
-// Parses the raw request; INVALID_ARGUMENT naming the body otherwise.
-absl::Status ParseRequest(const grpc::ByteBuffer& raw,
-                          v1::GazeRequest* request) {
+// The script as logged: its shape, not its targets (up to 10000 of them);
+// numbers in shortest round-trip form.
+std::string DescribeScript(const v1::GazeScript& script) {
+  const std::string mode = v1::SynthesisMode_IsValid(script.mode())
+                               ? v1::SynthesisMode_Name(script.mode())
+                               : absl::StrCat(static_cast<int>(script.mode()));
+  return absl::StrCat(
+      "targets=", script.targets_size(), " fps=", FormatShortest(script.fps()),
+      " mode=", mode, " end_time_s=", FormatShortest(script.end_time_s()),
+      " blinks=", script.blinks() ? "true" : "false", " seed=", script.seed(),
+      " model=\"", script.model(), "\" start_frame=", script.start_frame(),
+      " frames_per_chunk=", script.frames_per_chunk());
+}
+
+// Parses the raw request into `message`; INVALID_ARGUMENT naming the body
+// (`malformed`, and its size) otherwise.
+template <typename Message>
+absl::Status ParseBody(const grpc::ByteBuffer& raw, const char* malformed,
+                       Message* message) {
   // No message at all: the call ended before its request arrived (the
   // client cancelled, or gRPC's memory quota reset the stream).
   if (!raw.Valid()) {
@@ -52,24 +76,19 @@ absl::Status ParseRequest(const grpc::ByteBuffer& raw,
   }
   grpc::ByteBuffer copy(raw);  // Deserialize consumes its buffer.
   const size_t bytes = raw.Length();
-  if (!grpc::SerializationTraits<v1::GazeRequest>::Deserialize(&copy, request)
-           .ok()) {
+  if (!grpc::SerializationTraits<Message>::Deserialize(&copy, message).ok()) {
     absl::Status status = absl::InvalidArgumentError(
-        absl::StrCat(kMalformedRequestMessage, " (", bytes, " bytes)"));
+        absl::StrCat(malformed, " (", bytes, " bytes)"));
     status.SetPayload(kFieldPayloadUrl, absl::Cord(kRequestBodyField));
     return status;
   }
   return absl::OkStatus();
 }
 
-// Names the field a failed status is about in the trailing metadata, where
-// the client finds it (wire::kFieldMetadataKey).
-void AttachField(grpc::CallbackServerContext* context,
-                 const absl::Status& status) {
-  const std::string field = InvalidField(status);
-  if (!field.empty())
-    context->AddTrailingMetadata(wire::kFieldMetadataKey, field);
-}
+// Set on the stall watchdog's thread: a stream whose last reaction runs
+// inline in the watchdog's TryCancel unregisters without the lock the
+// watchdog holds.
+thread_local bool tl_on_watchdog = false;
 
 double SecondsSince(absl::Time start) {
   return absl::ToDoubleSeconds(absl::Now() - start);
@@ -84,173 +103,125 @@ std::string DroppedNote(uint64_t dropped) {
 
 }  // namespace
 
-// One Synthesize call. Exactly one operation (initial metadata or a write)
-// is outstanding from Begin until Finish, so the reactions that touch the
-// members run one after another, never concurrently, and every path ends in
-// Finish (a cancel fails the outstanding operation).
-class HeadEyeServiceImpl::FrameStream final
-    : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
- public:
-  FrameStream(HeadEyeServiceImpl* service, grpc::CallbackServerContext* context)
-      : service_(service),
-        context_(context),
-        id_(service->next_call_id_.fetch_add(1, std::memory_order_relaxed)),
-        peer_(context->peer()),
-        start_time_(absl::Now()),
-        connection_first_seen_(service->ConnectionFirstSeen(peer_)) {
-    service_->metrics_.CallStarted(Method::kSynthesize);
+int CallsPerClient(const ServiceOptions& options) {
+  if (options.max_calls_per_client > 0) {
+    return std::min(options.max_calls_per_client, options.max_calls_total);
   }
+  return std::max(1, options.max_calls_total / kDefaultCallShareDivisor);
+}
 
-  void set_description(std::string description) {
-    description_ = std::move(description);
-  }
-  void set_admitted() { admitted_ = true; }
-
-  // Ends the call with `status` before any frame.
-  void Fail(const absl::Status& status) {
-    outcome_ = status;
-    refused_ = true;
-    service_->CountRefusal(status);
-    AttachField(context_, status);
-    HEADEYE_OPERATION_START(this);
-    Finish(wire::ToGrpcStatus(status));
-  }
-
-  // Streams frames [start_frame, plan.frame_count); start_frame must be
-  // valid (CheckStartFrame).
-  void Begin(GazePlan plan, uint32_t start_frame) {
-    plan_ = std::move(plan);
-    first_ = start_frame;
-    next_ = start_frame;
-    // Initial metadata goes out alone and first: a buffer_hint write before
-    // it has been sent would leave the headers buffered with the frames and
-    // the stream hanging.
-    HEADEYE_OPERATION_START(this);
-    StartSendInitialMetadata();
-  }
-
-  void OnSendInitialMetadataDone(bool ok) override {
-    HEADEYE_REACTION_BEGIN(this);
-    if (!ok) return EndEarly();
-    WriteNext();
-  }
-
-  void OnWriteDone(bool ok) override {
-    HEADEYE_REACTION_BEGIN(this);
-    if (!ok) return EndEarly();
-    WriteNext();
-  }
-
-  void OnDone() override {
-    HEADEYE_REACTION_BEGIN(this);
-    const uint32_t generated = next_ - first_;
-    const double seconds = SecondsSince(start_time_);
-    const std::string code(absl::StatusCodeToString(outcome_.code()));
-    if (outcome_.ok()) {
-      Log(spdlog::level::debug,
-          absl::StrCat("Synthesize #", id_, " from ", peer_, " (", description_,
-                       "): OK, ", generated, " frames generated [", first_,
-                       ", ", next_, ") in ",
-                       absl::StrFormat("%.3f", seconds * 1e3), " ms"),
-          {{"event", "call"},
-           {"method", "Synthesize"},
-           {"id", id_},
-           {"peer", peer_},
-           {"request", description_},
-           {"code", code},
-           {"frames", generated},
-           {"ms", seconds * 1e3}});
-    } else {
-      // Frames generated of those asked for: how early generation stopped.
-      const uint32_t asked = refused_ ? 0 : plan_.frame_count - first_;
-      service_->LogFailedCall(
-          absl::StrCat("Synthesize #", id_, " from ", peer_, " (", description_,
-                       ") failed: ", code, ": ", outcome_.message(), "; ",
-                       generated, " of ", asked, " frames generated after ",
-                       absl::StrFormat("%.3f", seconds * 1e3), " ms"),
-          {{"event", "call"},
-           {"method", "Synthesize"},
-           {"id", id_},
-           {"peer", peer_},
-           {"request", description_},
-           {"code", code},
-           {"error", outcome_.message()},
-           {"ended_by", ended_by_},
-           {"frames", generated},
-           {"frames_asked", asked},
-           {"ms", seconds * 1e3}});
-    }
-    service_->metrics_.CallEnded(Method::kSynthesize, outcome_.code(), seconds);
-    if (admitted_) service_->ReleaseCall();
-    delete this;
-  }
-
- private:
-  // Evaluates frame next_ and writes it; the last frame goes with the OK
-  // status in one operation.
-  void WriteNext() {
-    wire::FrameToProto(EvaluateFrame(plan_, next_), &frame_);
-    ++next_;
-    service_->frames_generated_.fetch_add(1, std::memory_order_relaxed);
-    bool own_buffer = false;
-    buffer_.Clear();
-    grpc::SerializationTraits<v1::HeadEyeFrame>::Serialize(frame_, &buffer_,
-                                                           &own_buffer);
-    service_->metrics_.FrameSent(buffer_.Length());
-    // Nothing of the stream is touched once the write has started: its
-    // completion may run on another thread at once.
-    const bool last = next_ == plan_.frame_count;
-    HEADEYE_OPERATION_START(this);
-    if (last) {
-      StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
-    } else {
-      StartWrite(&buffer_, grpc::WriteOptions().set_buffer_hint());
+std::string ClientOf(const grpc::ServerContextBase& context) {
+  const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
+  if (auth != nullptr && auth->IsPeerAuthenticated()) {
+    const std::vector<grpc::string_ref> identity = auth->GetPeerIdentity();
+    if (!identity.empty()) {
+      return absl::StrCat(
+          "x509:", absl::string_view(identity[0].data(), identity[0].size()));
     }
   }
+  return ClientOfPeer(context.peer());
+}
 
-  void EndEarly() {
-    outcome_ = service_->WhyCut(context_, connection_first_seen_);
-    ended_by_ =
-        outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
-    const grpc::Status status = wire::ToGrpcStatus(outcome_);
-    HEADEYE_OPERATION_START(this);
-    Finish(status);
+std::string ClientOfPeer(std::string peer) {
+  // "ipv4:10.1.2.3:5678", "ipv6:%5B::1%5D:5678": the port is what follows
+  // the last colon; each connection of one host has its own.
+  if (absl::StartsWith(peer, "ipv4:") || absl::StartsWith(peer, "ipv6:")) {
+    const size_t colon = peer.rfind(':');
+    if (colon > 5 && colon + 1 < peer.size() &&
+        peer.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+      peer.resize(colon);
+    }
   }
-
-  HeadEyeServiceImpl* const service_;
-  grpc::CallbackServerContext* const context_;
-  const uint64_t id_;
-  const std::string peer_;
-  const absl::Time start_time_;
-  const absl::Time connection_first_seen_;
-  std::string description_ = "unparsed";
-  bool admitted_ = false;
-  bool refused_ = false;
-  std::string ended_by_ = "server";
-  GazePlan plan_;
-  uint32_t first_ = 0;
-  uint32_t next_ = 0;
-  // The frame being written and its serialized form; gRPC reads the buffer
-  // until the write has completed, and both are reused only after that.
-  v1::HeadEyeFrame frame_;
-  grpc::ByteBuffer buffer_;
-  absl::Status outcome_;
-};
+  return peer;
+}
 
 HeadEyeServiceImpl::HeadEyeServiceImpl(const ModelTables& tables,
                                        const ServiceOptions& options)
     : owned_models_(std::make_unique<ModelRegistry>(tables)),
       models_(owned_models_.get()),
       options_(options),
-      failed_call_logs_(options.invalid_call_logs_per_second) {}
+      failed_call_logs_(options.invalid_call_logs_per_second),
+      calls_per_client_(CallsPerClient(options)) {
+  StartWatchdog();
+}
 
 HeadEyeServiceImpl::HeadEyeServiceImpl(const ModelRegistry* models,
                                        const ServiceOptions& options)
     : models_(models),
       options_(options),
-      failed_call_logs_(options.invalid_call_logs_per_second) {}
+      failed_call_logs_(options.invalid_call_logs_per_second),
+      calls_per_client_(CallsPerClient(options)) {
+  StartWatchdog();
+}
+
+void HeadEyeServiceImpl::StartWatchdog() {
+  if (options_.stream_stall_timeout <= absl::ZeroDuration()) return;
+  watchdog_ = std::thread([this] { RunStallWatchdog(); });
+}
+
+void HeadEyeServiceImpl::RunStallWatchdog() {
+  tl_on_watchdog = true;
+  const absl::Duration timeout = options_.stream_stall_timeout;
+  // A stall is seen between one and 1.125 timeouts after the last
+  // completion.
+  const absl::Duration period =
+      std::clamp(timeout / 8, absl::Milliseconds(10), absl::Seconds(1));
+  std::unique_lock<std::mutex> lock(watch_mutex_);
+  std::vector<StreamWatch*> stalled;
+  while (!watch_stop_) {
+    watch_wake_.wait_for(lock, absl::ToChronoNanoseconds(period));
+    if (watch_stop_) break;
+    const absl::Time now = absl::Now();
+    stalled.clear();
+    for (StreamWatch* watch : watches_) {
+      const uint64_t done = watch->completions.load(std::memory_order_relaxed);
+      if (done != watch->seen) {
+        watch->seen = done;
+        watch->seen_at = now;
+      } else if (now - watch->seen_at >= timeout &&
+                 !watch->stalled.load(std::memory_order_relaxed)) {
+        stalled.push_back(watch);
+      }
+    }
+    // TryCancel may run the stream's reactions, its OnDone included, on
+    // this thread at once; OnDone unregisters (Unwatch, lock-free here),
+    // so each watch is checked to be still registered before it is used.
+    for (StreamWatch* watch : stalled) {
+      if (watches_.count(watch) == 0) continue;
+      watch->stalled.store(true, std::memory_order_relaxed);
+      metrics_.StreamStalled();
+      watch->context->TryCancel();
+    }
+  }
+}
+
+void HeadEyeServiceImpl::Watch(StreamWatch* watch) {
+  if (!watchdog_.joinable()) return;
+  std::lock_guard<std::mutex> lock(watch_mutex_);
+  watch->seen = watch->completions.load(std::memory_order_relaxed);
+  watch->seen_at = absl::Now();
+  watches_.insert(watch);
+}
+
+void HeadEyeServiceImpl::Unwatch(StreamWatch* watch) {
+  if (!watchdog_.joinable()) return;
+  if (tl_on_watchdog) {  // The watchdog holds watch_mutex_.
+    watches_.erase(watch);
+    return;
+  }
+  std::lock_guard<std::mutex> lock(watch_mutex_);
+  watches_.erase(watch);
+}
 
 HeadEyeServiceImpl::~HeadEyeServiceImpl() {
+  if (watchdog_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(watch_mutex_);
+      watch_stop_ = true;
+    }
+    watch_wake_.notify_all();
+    watchdog_.join();
+  }
   if (const uint64_t dropped = failed_call_logs_.TakeDropped(); dropped > 0) {
     Log(spdlog::level::warn,
         absl::StrCat(dropped,
@@ -260,17 +231,47 @@ HeadEyeServiceImpl::~HeadEyeServiceImpl() {
   }
 }
 
-bool HeadEyeServiceImpl::AdmitCall() {
-  if (calls_in_flight_.fetch_add(1, std::memory_order_relaxed) >=
-      options_.max_calls_total) {
-    calls_in_flight_.fetch_sub(1, std::memory_order_relaxed);
-    return false;
+absl::Status HeadEyeServiceImpl::AdmitCall(const std::string& client,
+                                           grpc::ServerContextBase* context) {
+  const int64_t retry_ms = absl::ToInt64Milliseconds(kCallRefusalRetryAfter);
+  absl::Status refusal;
+  {
+    std::lock_guard<std::mutex> lock(calls_mutex_);
+    if (calls_in_flight_ >= options_.max_calls_total) {
+      refusal = absl::ResourceExhaustedError(absl::StrCat(
+          "the server is at its limit of ", options_.max_calls_total,
+          " calls in flight (--max_calls_total); retry after ", retry_ms,
+          " ms, with backoff"));
+    } else {
+      auto held = calls_by_client_.find(client);
+      if (held == calls_by_client_.end() || held->second < calls_per_client_) {
+        if (held == calls_by_client_.end()) {
+          held = calls_by_client_.emplace(client, 0).first;
+        }
+        ++held->second;
+        ++calls_in_flight_;
+        return absl::OkStatus();
+      }
+      refusal = absl::ResourceExhaustedError(absl::StrCat(
+          "client ", client, " is at its share of the server's calls: ",
+          held->second, " in flight (--max_calls_per_client; ",
+          "--max_calls_total is ", options_.max_calls_total, "); retry after ",
+          retry_ms, " ms, once one of them has ended"));
+      refusal.SetPayload(kFieldPayloadUrl, absl::Cord(kCallShareLimit));
+    }
   }
-  return true;
+  if (InvalidField(refusal) == kCallShareLimit) metrics_.ClientRefused(client);
+  context->AddTrailingMetadata(kRetryPushbackKey, absl::StrCat(retry_ms));
+  return refusal;
 }
 
-void HeadEyeServiceImpl::ReleaseCall() {
-  calls_in_flight_.fetch_sub(1, std::memory_order_relaxed);
+void HeadEyeServiceImpl::ReleaseCall(const std::string& client) {
+  std::lock_guard<std::mutex> lock(calls_mutex_);
+  --calls_in_flight_;
+  auto held = calls_by_client_.find(client);
+  if (held != calls_by_client_.end() && --held->second == 0) {
+    calls_by_client_.erase(held);
+  }
 }
 
 absl::Time HeadEyeServiceImpl::ConnectionFirstSeen(const std::string& peer) {
@@ -360,35 +361,100 @@ void HeadEyeServiceImpl::CountRefusal(const absl::Status& status) {
   metrics_.RequestRejected(field.empty() ? "unknown" : field);
 }
 
+void HeadEyeServiceImpl::AttachField(grpc::CallbackServerContext* context,
+                                     const absl::Status& status) {
+  const std::string field = InvalidField(status);
+  if (!field.empty())
+    context->AddTrailingMetadata(wire::kFieldMetadataKey, field);
+}
+
+absl::StatusOr<Clip> HeadEyeServiceImpl::ShiftClip(
+    const v1::GazeRequest& request) const {
+  absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
+  if (!tables.ok()) return tables.status();
+  absl::StatusOr<Clip> clip = Clip::MakeShift(wire::ToModel(request), **tables);
+  if (!clip.ok()) return wire::InWireTerms(clip.status(), request.mode());
+  return clip;
+}
+
+absl::StatusOr<Clip> HeadEyeServiceImpl::ScriptClip(
+    const v1::GazeScript& script) const {
+  absl::StatusOr<const ModelTables*> tables = models_->Find(script.model());
+  if (!tables.ok()) return tables.status();
+  absl::StatusOr<Clip> clip = Clip::Make(wire::ToModel(script), **tables);
+  if (!clip.ok()) return wire::InWireTerms(clip.status(), script.mode());
+  return clip;
+}
+
 grpc::ServerWriteReactor<grpc::ByteBuffer>* HeadEyeServiceImpl::Synthesize(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw) {
-  auto* stream = new FrameStream(this, context);
+  auto* stream = new ClipStream<FramePerMessage>(this, context);
   v1::GazeRequest request;
-  if (absl::Status parsed = ParseRequest(*raw, &request); !parsed.ok()) {
+  if (absl::Status parsed = ParseBody(*raw, kMalformedRequestMessage, &request);
+      !parsed.ok()) {
     stream->Fail(parsed);
     return stream;
   }
   stream->set_description(DescribeRequest(request));
-  if (!AdmitCall()) {
-    stream->Fail(absl::ResourceExhaustedError(absl::StrCat(
-        "the server is at its limit of ", options_.max_calls_total,
-        " calls in flight (--max_calls_total); retry later, with backoff")));
+  const std::string client = ClientOf(*context);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
     return stream;
   }
-  stream->set_admitted();
-  absl::StatusOr<GazeRequest> model_request = wire::RequestFromProto(request);
-  absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
-  absl::StatusOr<GazePlan> plan = !model_request.ok() ? model_request.status()
-                                  : !tables.ok()
-                                      ? tables.status()
-                                      : MakeGazePlan(*model_request, **tables);
+  stream->set_admitted(client);
+  absl::StatusOr<Clip> clip = ShiftClip(request);
   const absl::Status status =
-      plan.ok() ? CheckStartFrame(*plan, request.start_frame()) : plan.status();
-  if (status.ok()) {
-    stream->Begin(*std::move(plan), request.start_frame());
-  } else {
+      clip.ok() ? clip->CheckStartFrame(request.start_frame()) : clip.status();
+  if (!status.ok()) {
     stream->Fail(status);
+    return stream;
   }
+  stream->Begin(*std::move(clip), request.start_frame(), 1);
+  return stream;
+}
+
+grpc::ServerWriteReactor<grpc::ByteBuffer>*
+HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
+                                     const grpc::ByteBuffer* raw) {
+  auto* stream = new ClipStream<FrameChunks>(this, context);
+  v1::GazeScript request;
+  if (absl::Status parsed = ParseBody(*raw, kMalformedScriptMessage, &request);
+      !parsed.ok()) {
+    stream->Fail(parsed);
+    return stream;
+  }
+  stream->set_description(DescribeScript(request));
+  const std::string client = ClientOf(*context);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
+    return stream;
+  }
+  stream->set_admitted(client);
+  // The script's fields, then frames_per_chunk, start_frame and the frame
+  // cap: the order the contract's error table is checked in.
+  absl::StatusOr<Clip> clip = ScriptClip(request);
+  absl::Status status = clip.status();
+  if (status.ok()) {
+    status = wire::CheckFramesPerChunk(request.frames_per_chunk());
+  }
+  if (status.ok()) status = clip->CheckStartFrame(request.start_frame());
+  if (status.ok() && clip->frame_count() - request.start_frame() >
+                         options_.max_frames_per_call) {
+    status = absl::ResourceExhaustedError(absl::StrCat(
+        "the script asks for ", clip->frame_count() - request.start_frame(),
+        " frames from start_frame ", request.start_frame(),
+        "; this server serves at most ", options_.max_frames_per_call,
+        " per call (--max_frames_per_call)"));
+    status.SetPayload(kFieldPayloadUrl, absl::Cord(kFrameCapLimit));
+  }
+  if (!status.ok()) {
+    stream->Fail(status);
+    return stream;
+  }
+  const uint32_t frames_per_chunk = request.frames_per_chunk() == 0
+                                        ? kDefaultFramesPerChunk
+                                        : request.frames_per_chunk();
+  stream->Begin(*std::move(clip), request.start_frame(), frames_per_chunk);
   return stream;
 }
 
@@ -400,28 +466,22 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
   metrics_.CallStarted(Method::kPlan);
   ConnectionFirstSeen(context->peer());
   v1::GazeRequest request;
-  absl::Status status = ParseRequest(*raw, &request);
+  const absl::Status parsed =
+      ParseBody(*raw, kMalformedRequestMessage, &request);
   const std::string description =
-      status.ok() ? DescribeRequest(request) : "unparsed";
-  bool admitted = false;
-  absl::StatusOr<GazePlan> plan = absl::UnknownError("not planned");
-  if (!status.ok()) {
-    plan = status;
-  } else if (admitted = AdmitCall(); !admitted) {
-    plan = absl::ResourceExhaustedError(absl::StrCat(
-        "the server is at its limit of ", options_.max_calls_total,
-        " calls in flight (--max_calls_total); retry later, with backoff"));
-  } else {
-    absl::StatusOr<GazeRequest> model_request = wire::RequestFromProto(request);
-    absl::StatusOr<const ModelTables*> tables = models_->Find(request.model());
-    plan = !model_request.ok() ? model_request.status()
-           : !tables.ok()      ? tables.status()
-                               : MakeGazePlan(*model_request, **tables);
-  }
-  const std::string code(absl::StatusCodeToString(plan.status().code()));
-  if (plan.ok()) {
+      parsed.ok() ? DescribeRequest(request) : "unparsed";
+  const std::string client = ClientOf(*context);
+  const absl::Status admission =
+      parsed.ok() ? AdmitCall(client, context) : parsed;
+  const bool admitted = parsed.ok() && admission.ok();
+  const absl::StatusOr<Clip> clip =
+      admitted ? ShiftClip(request) : absl::StatusOr<Clip>(admission);
+  const absl::Status status = clip.status();
+  const std::string code(absl::StatusCodeToString(status.code()));
+  if (clip.ok()) {
+    const GazePlan& plan = *clip->plan();
     v1::GazePlan proto;
-    wire::PlanToProto(*plan, &proto);
+    wire::PlanToProto(plan, &proto);
     proto.set_model(wire::ModelFromProto(request));
     bool own_buffer = false;
     grpc::SerializationTraits<v1::GazePlan>::Serialize(proto, response,
@@ -429,7 +489,7 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
     metrics_.ResponseSent(response->Length());
     Log(spdlog::level::debug,
         absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     "): OK, N = ", plan->frame_count, " in ",
+                     "): OK, N = ", plan.frame_count, " in ",
                      absl::StrFormat("%.3f", SecondsSince(start) * 1e3), " ms"),
         {{"event", "call"},
          {"method", "Plan"},
@@ -437,28 +497,28 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
          {"peer", context->peer()},
          {"request", description},
          {"code", code},
-         {"frames", plan->frame_count},
+         {"frames", plan.frame_count},
          {"ms", SecondsSince(start) * 1e3}});
   } else {
-    CountRefusal(plan.status());
+    CountRefusal(status);
     LogFailedCall(
         absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     ") failed: ", code, ": ", plan.status().message()),
+                     ") failed: ", code, ": ", status.message()),
         {{"event", "call"},
          {"method", "Plan"},
          {"id", id},
          {"peer", context->peer()},
          {"request", description},
          {"code", code},
-         {"error", plan.status().message()},
+         {"error", status.message()},
          {"ended_by", "server"},
          {"ms", SecondsSince(start) * 1e3}});
-    AttachField(context, plan.status());
+    AttachField(context, status);
   }
-  if (admitted) ReleaseCall();
-  metrics_.CallEnded(Method::kPlan, plan.status().code(), SecondsSince(start));
+  if (admitted) ReleaseCall(client);
+  metrics_.CallEnded(Method::kPlan, status.code(), SecondsSince(start));
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(wire::ToGrpcStatus(plan.status()));
+  reactor->Finish(wire::ToGrpcStatus(status));
   return reactor;
 }
 

@@ -2,9 +2,10 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // The headeye.v1.HeadEyeService implementation: a thin adapter over the
-// model (proto -> model types, MakeGazePlan / EvaluateFrame, model ->
-// proto, wire::ToGrpcStatus), on gRPC's callback API so that no thread
-// blocks on a slow client.
+// model (proto -> model types, a Clip made against the tables of the model
+// named, its frames -> proto, wire::ToGrpcStatus), on gRPC's callback API
+// so that no thread blocks on a slow client. Every streaming RPC is served
+// by one reactor, ClipStream (clip_stream.h).
 //
 // The methods are registered raw (request and responses as byte buffers):
 // the service parses the request itself, so a body that is no GazeRequest
@@ -16,15 +17,20 @@
 #define HEADEYE_SERVER_SERVICE_H_
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
+#include "headeye/model/clip.h"
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.grpc.pb.h"
 #include "server/log.h"
@@ -38,6 +44,16 @@ namespace headeye::server {
 // ServerOptions (same meanings and defaults).
 struct ServiceOptions {
   int max_calls_total = kDefaultMaxCallsTotal;
+  // The most of max_calls_total one client may hold at once, [1,
+  // max_calls_total]; 0 = kDefaultCallShareDivisor's share,
+  // max(1, max_calls_total / 4), so that one client cannot take every slot.
+  // A client is its peer address without the port, or under mutual TLS the
+  // identity its certificate proves (ClientOf).
+  int max_calls_per_client = 0;
+  // A stream none of whose writes has completed for this long (the client
+  // stopped reading, and flow control holds the server) is cancelled by the
+  // server and its slot freed; 0 = never.
+  absl::Duration stream_stall_timeout = kDefaultStreamStallTimeout;
   uint32_t max_frames_per_call = kDefaultMaxFramesPerCall;
   int invalid_call_logs_per_second = kDefaultInvalidCallLogsPerSecond;
   // Only to name why the server cut a call (the log line and its code).
@@ -45,6 +61,28 @@ struct ServiceOptions {
   absl::Duration max_connection_age = kDefaultMaxConnectionAge;
   absl::Duration max_connection_age_grace = kDefaultMaxConnectionAgeGrace;
 };
+
+// The share of max_calls_total a client may hold when max_calls_per_client
+// is 0: a quarter, so at least three others find room beside it.
+inline constexpr int kDefaultCallShareDivisor = 4;
+// The retry hint of a call refused for a slot (RESOURCE_EXHAUSTED), in the
+// trailing metadata under kRetryPushbackKey (gRPC's own retry policy reads
+// it) and in the message.
+inline constexpr absl::Duration kCallRefusalRetryAfter = absl::Seconds(1);
+inline constexpr char kRetryPushbackKey[] = "grpc-retry-pushback-ms";
+
+// The slots one client may hold under `options` (max_calls_per_client, or
+// its default for 0).
+int CallsPerClient(const ServiceOptions& options);
+
+// Who a call counts against for max_calls_per_client: under mutual TLS
+// "x509:" and the identity the client's certificate proves; otherwise the
+// peer without its port ("ipv4:10.1.2.3", "ipv6:[::1]"; other transports
+// as gRPC names them).
+std::string ClientOf(const grpc::ServerContextBase& context);
+// The peer part of ClientOf: `peer` (grpc::ServerContext::peer()) without
+// the port of an ipv4: or ipv6: address; anything else as it is.
+std::string ClientOfPeer(std::string peer);
 
 // The message a body that does not parse gets (INVALID_ARGUMENT).
 inline constexpr char kMalformedRequestMessage[] =
@@ -90,9 +128,8 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   // Streams a gaze script's frames [start_frame, N) in FrameChunks of
   // frames_per_chunk (kDefaultFramesPerChunk for 0), with Synthesize's flow
   // control, cancellation, deadline and status rules: a chunk is evaluated
-  // (EvaluateScriptFrames, by index) only when the previous write has
-  // completed, so memory is one chunk whatever the clip's length. Defined
-  // in script_reactor.cc.
+  // (by index) only when the previous write has completed, so memory is one
+  // chunk whatever the clip's length.
   grpc::ServerWriteReactor<grpc::ByteBuffer>* SynthesizeScript(
       grpc::CallbackServerContext* context,
       const grpc::ByteBuffer* request) override;
@@ -129,12 +166,37 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   int64_t streams_in_flight() const { return metrics_.streams_in_flight(); }
 
  private:
-  class FrameStream;
-  class ScriptStream;
+  template <typename Encoding>
+  friend class ClipStream;
 
-  // Counts a call in; false (and not counted) past max_calls_total.
-  bool AdmitCall();
-  void ReleaseCall();
+  // The Clip a call streams, made against the tables of the model `model`
+  // names (NOT_FOUND naming it when not loaded), its refusals in the
+  // wire's words.
+  absl::StatusOr<Clip> ShiftClip(const v1::GazeRequest& request) const;
+  absl::StatusOr<Clip> ScriptClip(const v1::GazeScript& script) const;
+
+  // Counts a call of `client` in: OK, or RESOURCE_EXHAUSTED (and not
+  // counted) past max_calls_total or the client's share, with the retry
+  // hint added to `context`'s trailing metadata.
+  absl::Status AdmitCall(const std::string& client,
+                         grpc::ServerContextBase* context);
+  void ReleaseCall(const std::string& client);
+
+  // A stream the stall watchdog looks after: the count of its completed
+  // operations, which the stream bumps and the watchdog reads.
+  struct StreamWatch {
+    explicit StreamWatch(grpc::CallbackServerContext* c) : context(c) {}
+    grpc::CallbackServerContext* const context;
+    std::atomic<uint64_t> completions{0};
+    std::atomic<bool> stalled{false};
+    // The watchdog's own, under watch_mutex_.
+    uint64_t seen = 0;
+    absl::Time seen_at;
+  };
+  void Watch(StreamWatch* watch);
+  void Unwatch(StreamWatch* watch);
+  void StartWatchdog();
+  void RunStallWatchdog();
   // Remembers when connection `peer` was first seen; returns that time.
   absl::Time ConnectionFirstSeen(const std::string& peer);
   // Why a call whose write failed ended, named from the server's side:
@@ -147,6 +209,10 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
                      std::initializer_list<LogField> fields);
   // Refusal accounting: the field named, or the limit.
   void CountRefusal(const absl::Status& status);
+  // Names the field a failed status is about in the trailing metadata,
+  // where the client finds it (wire::kFieldMetadataKey).
+  static void AttachField(grpc::CallbackServerContext* context,
+                          const absl::Status& status);
 
   // Set when the service was made from bare tables.
   std::unique_ptr<const ModelRegistry> owned_models_;
@@ -156,7 +222,18 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   LogRateLimiter failed_call_logs_;
   std::atomic<uint64_t> next_call_id_{1};
   std::atomic<uint64_t> frames_generated_{0};
-  std::atomic<int64_t> calls_in_flight_{0};
+  const int calls_per_client_;
+  // Calls in flight in total and by client: admission is one lock per
+  // call, not per frame.
+  std::mutex calls_mutex_;
+  int calls_in_flight_ = 0;
+  std::map<std::string, int, std::less<>> calls_by_client_;
+  // The stall watchdog: the streams in flight, a thread that scans them.
+  std::mutex watch_mutex_;
+  std::condition_variable watch_wake_;
+  bool watch_stop_ = false;
+  std::set<StreamWatch*> watches_;
+  std::thread watchdog_;
   std::atomic<bool> shutting_down_{false};
   std::mutex connections_mutex_;
   std::map<std::string, absl::Time> connection_first_seen_;
