@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "google/protobuf/stubs/logging.h"
 #include "grpc/support/log.h"
 #include "headeye/model/numbers.h"
 #include "spdlog/sinks/stdout_sinks.h"
@@ -21,20 +22,14 @@ namespace {
 
 std::atomic<LogFormat> g_format{LogFormat::kText};
 
-// gRPC's gpr_log lines, at their own severity, with where they come from.
-void FromGrpc(gpr_log_func_args* args) {
-  spdlog::level::level_enum level = spdlog::level::info;
-  if (args->severity == GPR_LOG_SEVERITY_DEBUG) level = spdlog::level::debug;
-  if (args->severity == GPR_LOG_SEVERITY_ERROR) level = spdlog::level::err;
-  const std::string where =
-      absl::StrCat(args->file != nullptr ? args->file : "?", ":", args->line);
-  if (g_format == LogFormat::kText) {
-    Log(level, absl::StrCat("grpc ", where, ": ",
-                            args->message != nullptr ? args->message : ""));
-  } else {
-    Log(level, args->message != nullptr ? args->message : "",
-        {{"source", "grpc"}, {"where", where}});
-  }
+// The limiter whose Allow granted the next line written on this thread
+// (LogRateLimiter::Allow(uint64_t*)), charged with that line's bytes.
+thread_local LogRateLimiter* t_charge_next_line = nullptr;
+
+LogRateLimiter& GrpcLogLimiter() {
+  static LogRateLimiter* limiter =
+      new LogRateLimiter(kGrpcLogLinesPerSecond, kGrpcLogBytesPerSecond);
+  return *limiter;
 }
 
 // Length of the valid UTF-8 sequence at text[i], or 0 if none starts there.
@@ -64,6 +59,66 @@ size_t Utf8SequenceLength(absl::string_view text, size_t i) {
   return length;
 }
 
+// gRPC's gpr_log lines, at their own severity, with where they come from,
+// behind the rate limiter of library lines (gRPC's and protobuf's): a client
+// can make gRPC log a line per connection (a failed handshake), and those must
+// not flood the log either.
+void FromGrpc(gpr_log_func_args* args) {
+  spdlog::level::level_enum level = spdlog::level::info;
+  if (args->severity == GPR_LOG_SEVERITY_DEBUG) level = spdlog::level::debug;
+  if (args->severity == GPR_LOG_SEVERITY_ERROR) level = spdlog::level::err;
+  if (!spdlog::should_log(level)) return;
+  uint64_t dropped = 0;
+  if (!GrpcLogLimiter().Allow(&dropped)) return;
+  const std::string where =
+      absl::StrCat(args->file != nullptr ? args->file : "?", ":", args->line);
+  const absl::string_view message =
+      args->message != nullptr ? args->message : "";
+  if (g_format == LogFormat::kText) {
+    Log(level, absl::StrCat(
+                   "grpc ", where, ": ", message,
+                   dropped == 0
+                       ? ""
+                       : absl::StrCat(" (", dropped,
+                                      " library lines dropped before this)")));
+  } else {
+    Log(level, message,
+        {{"source", "grpc"}, {"where", where}, {"dropped_lines", dropped}});
+  }
+}
+
+// protobuf's own lines (a string field with invalid UTF-8, say, which a
+// client sends at will) the same way, under the same limiter.
+void FromProtobuf(google::protobuf::LogLevel severity, const char* file,
+                  int line, const std::string& message) {
+  spdlog::level::level_enum level = spdlog::level::warn;
+  if (severity == google::protobuf::LOGLEVEL_INFO) level = spdlog::level::info;
+  if (severity >= google::protobuf::LOGLEVEL_ERROR) level = spdlog::level::err;
+  if (!spdlog::should_log(level)) return;
+  uint64_t dropped = 0;
+  if (!GrpcLogLimiter().Allow(&dropped)) return;
+  const std::string where =
+      absl::StrCat(file != nullptr ? file : "?", ":", line);
+  if (g_format == LogFormat::kText) {
+    Log(level, absl::StrCat(
+                   "protobuf ", where, ": ", message,
+                   dropped == 0
+                       ? ""
+                       : absl::StrCat(" (", dropped,
+                                      " library lines dropped before this)")));
+  } else {
+    Log(level, message,
+        {{"source", "protobuf"}, {"where", where}, {"dropped_lines", dropped}});
+  }
+}
+
+void AppendHexEscape(unsigned char c, std::string* out) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  out->append("\\x");
+  out->push_back(kHex[c >> 4]);
+  out->push_back(kHex[c & 0xF]);
+}
+
 }  // namespace
 
 LogFormat ParseLogFormat(absl::string_view text) {
@@ -84,6 +139,7 @@ void SetUpLogging(spdlog::level::level_enum level, LogFormat format) {
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
   gpr_set_log_function(FromGrpc);
+  google::protobuf::SetLogHandler(FromProtobuf);
 }
 
 LogField::LogField(absl::string_view k, int64_t v)
@@ -141,6 +197,58 @@ std::string JsonQuote(absl::string_view text) {
   return out;
 }
 
+std::string TextEscape(absl::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x80) {
+      const size_t length = Utf8SequenceLength(text, i);
+      if (length == 0) {
+        AppendHexEscape(c, &out);
+        ++i;
+      } else {
+        out.append(text.data() + i, length);
+        i += length;
+      }
+      continue;
+    }
+    switch (c) {
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (c < 0x20 || c == 0x7F) {
+          AppendHexEscape(c, &out);
+        } else {
+          out.push_back(static_cast<char>(c));
+        }
+    }
+    ++i;
+  }
+  return out;
+}
+
+std::string TruncateForLog(absl::string_view text, size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  size_t keep = max_bytes;
+  // Back off over continuation bytes so no sequence is split.
+  while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) {
+    --keep;
+  }
+  return absl::StrCat(text.substr(0, keep), "...[+", text.size() - keep,
+                      " bytes]");
+}
+
 LogFormat log_format() { return g_format; }
 
 void Log(spdlog::level::level_enum level, absl::string_view text,
@@ -150,36 +258,71 @@ void Log(spdlog::level::level_enum level, absl::string_view text,
 
 void LogFields(spdlog::level::level_enum level, absl::string_view text,
                const LogField* fields, size_t count) {
+  LogRateLimiter* const charge = std::exchange(t_charge_next_line, nullptr);
   if (!spdlog::should_log(level)) return;
+  std::string line;
   if (g_format == LogFormat::kText) {
-    spdlog::log(level, "{}", std::string(text));
-    return;
+    line = TextEscape(TruncateForLog(text, kMaxLogMessageBytes));
+  } else {
+    line = absl::StrCat("\"msg\":",
+                        JsonQuote(TruncateForLog(text, kMaxLogMessageBytes)));
+    for (const LogField* field = fields; field != fields + count; ++field) {
+      absl::StrAppend(
+          &line, ",", JsonQuote(TruncateForLog(field->key, kMaxLogFieldBytes)),
+          ":",
+          field->is_number
+              ? field->value
+              : JsonQuote(TruncateForLog(field->value, kMaxLogFieldBytes)));
+    }
   }
-  std::string line = absl::StrCat("\"msg\":", JsonQuote(text));
-  for (const LogField* field = fields; field != fields + count; ++field) {
-    absl::StrAppend(&line, ",", JsonQuote(field->key), ":",
-                    field->is_number ? field->value : JsonQuote(field->value));
-  }
+  if (charge != nullptr) charge->Charge(line.size());
   spdlog::log(level, "{}", line);
 }
 
-LogRateLimiter::LogRateLimiter(int per_second)
-    : per_second_(per_second), tokens_(per_second), last_refill_(absl::Now()) {}
+LogRateLimiter::LogRateLimiter(int lines_per_second, int64_t bytes_per_second)
+    : lines_per_second_(lines_per_second),
+      bytes_per_second_(bytes_per_second >= 0
+                            ? static_cast<double>(bytes_per_second)
+                            : static_cast<double>(lines_per_second) *
+                                  kLogBytesPerLine),
+      line_tokens_(lines_per_second_),
+      byte_tokens_(bytes_per_second_),
+      last_refill_(absl::Now()) {}
 
-bool LogRateLimiter::Allow(uint64_t* dropped) {
-  std::lock_guard<std::mutex> lock(mutex_);
+bool LogRateLimiter::AllowLocked(uint64_t* dropped) {
   const absl::Time now = absl::Now();
-  tokens_ = std::min(
-      per_second_,
-      tokens_ + per_second_ * absl::ToDoubleSeconds(now - last_refill_));
+  const double elapsed = absl::ToDoubleSeconds(now - last_refill_);
+  line_tokens_ =
+      std::min(lines_per_second_, line_tokens_ + lines_per_second_ * elapsed);
+  byte_tokens_ =
+      std::min(bytes_per_second_, byte_tokens_ + bytes_per_second_ * elapsed);
   last_refill_ = now;
-  if (tokens_ < 1.0) {
+  if (line_tokens_ < 1.0 || byte_tokens_ <= 0.0) {
     ++dropped_;
     return false;
   }
-  tokens_ -= 1.0;
+  line_tokens_ -= 1.0;
   *dropped = std::exchange(dropped_, 0);
   return true;
+}
+
+bool LogRateLimiter::Allow(uint64_t* dropped) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!AllowLocked(dropped)) return false;
+  t_charge_next_line = this;
+  return true;
+}
+
+bool LogRateLimiter::Allow(size_t bytes, uint64_t* dropped) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!AllowLocked(dropped)) return false;
+  byte_tokens_ -= static_cast<double>(bytes);
+  return true;
+}
+
+void LogRateLimiter::Charge(size_t bytes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  byte_tokens_ -= static_cast<double>(bytes);
 }
 
 uint64_t LogRateLimiter::TakeDropped() {
