@@ -1,8 +1,9 @@
 // Copyright 2026 The headeye Authors.
 // SPDX-License-Identifier: Apache-2.0
 //
-// headeye-server: serves headeye.v1.HeadEyeService (plus grpc.health.v1 and
-// server reflection) until SIGTERM or SIGINT, then stops in order. The
+// headeye-server: serves headeye.v1.HeadEyeService (plus grpc.health.v1 and,
+// with --reflection, server reflection) until SIGTERM or SIGINT, then drains
+// and stops in order. The
 // limits and their defaults are explained in docs/reliability.md.
 
 #include <fcntl.h>
@@ -72,6 +73,11 @@ ABSL_FLAG(absl::Duration, shutdown_grace,
           headeye::server::kDefaultShutdownGrace,
           "After SIGTERM/SIGINT, how long in-flight calls get to finish "
           "before they are cancelled, e.g. 10s; [0, 596h].");
+ABSL_FLAG(absl::Duration, drain_window, headeye::server::kDefaultDrainWindow,
+          "After SIGTERM/SIGINT, how long health says NOT_SERVING while calls "
+          "are still served (so probes and balancers see it before the "
+          "listener closes), e.g. 5s; ends early once no stream has been in "
+          "flight for 250ms; 0 = refuse at once. [0, 596h].");
 ABSL_FLAG(absl::Duration, max_connection_age,
           headeye::server::kDefaultMaxConnectionAge,
           "Connections are closed gracefully after this long so clients "
@@ -90,9 +96,14 @@ ABSL_FLAG(std::string, tls_key, "", "PEM private key for --tls_cert.");
 ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA bundle; if set, every client must present a certificate "
           "signed by it (mutual TLS).");
-ABSL_FLAG(bool, reflection, true,
-          "Serve grpc.reflection.v1alpha (for grpcurl, buf curl); "
-          "--reflection=false switches it off.");
+ABSL_FLAG(absl::Duration, tls_reload_interval,
+          headeye::server::kDefaultTlsReloadInterval,
+          "How often --tls_cert, --tls_key and --tls_client_ca are read "
+          "again; new connections get the new files (rotation without a "
+          "restart). [1s, 24h].");
+ABSL_FLAG(bool, reflection, false,
+          "Serve grpc.reflection.v1alpha (for grpcurl, buf curl); off by "
+          "default, --reflection switches it on.");
 ABSL_FLAG(std::string, metrics_listen, "",
           "host:port of a plain-HTTP Prometheus endpoint (GET /metrics), "
           "e.g. 0.0.0.0:9090; empty = none.");
@@ -130,10 +141,11 @@ constexpr char kUsage[] =
     "               [--log-level info] [--port-file FILE]\n"
     "               [--model NAME=FILE]... [limits...]\n"
     "\n"
-    "Serves headeye.v1.HeadEyeService, grpc.health.v1.Health and server\n"
-    "reflection (v1alpha) over HTTP/2, plaintext or TLS. SIGTERM or\n"
-    "SIGINT: health turns NOT_SERVING, new calls are refused, in-flight\n"
-    "calls get the shutdown grace, exit 0. A second signal exits at once\n"
+    "Serves headeye.v1.HeadEyeService, grpc.health.v1.Health and (with\n"
+    "--reflection) server reflection v1alpha over HTTP/2, plaintext or TLS.\n"
+    "SIGTERM or SIGINT: health turns NOT_SERVING, calls are still served\n"
+    "for the drain window, then new calls are refused and in-flight calls\n"
+    "get the shutdown grace, exit 0. A second signal exits at once\n"
     "(status 1).";
 
 // The signal handler only records the signal and wakes the main thread
@@ -262,6 +274,7 @@ int main(int argc, char** argv) {
   options.keepalive_min_client_interval =
       absl::GetFlag(FLAGS_keepalive_min_client_interval);
   options.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
+  options.drain_window = absl::GetFlag(FLAGS_drain_window);
   options.max_connection_age = absl::GetFlag(FLAGS_max_connection_age);
   options.max_connection_age_grace =
       absl::GetFlag(FLAGS_max_connection_age_grace);
@@ -269,6 +282,7 @@ int main(int argc, char** argv) {
   options.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   options.tls_key = absl::GetFlag(FLAGS_tls_key);
   options.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  options.tls_reload_interval = absl::GetFlag(FLAGS_tls_reload_interval);
   options.reflection = absl::GetFlag(FLAGS_reflection);
   options.metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
   options.log_format = absl::GetFlag(FLAGS_log_format);

@@ -3,12 +3,22 @@
 
 #include "server/server.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -25,7 +35,13 @@
 #include "grpcpp/impl/server_builder_option.h"
 #include "grpcpp/resource_quota.h"
 #include "grpcpp/security/server_credentials.h"
+#include "grpcpp/security/tls_certificate_provider.h"
+#include "grpcpp/security/tls_credentials_options.h"
 #include "headeye/model/numbers.h"
+#include "openssl/bio.h"
+#include "openssl/evp.h"
+#include "openssl/pem.h"
+#include "openssl/x509.h"
 #include "server/log.h"
 #include "spdlog/spdlog.h"
 
@@ -73,6 +89,33 @@ absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path) {
   return text.str();
 }
 
+// OK when the first certificate of `cert_pem` is the one of `key_pem`'s
+// private key. The file watcher below would accept any pair and fail every
+// handshake later; this keeps a wrong pair a start-up error.
+absl::Status CheckKeyMatchesCertificate(const std::string& cert_pem,
+                                        const std::string& key_pem) {
+  BIO* cert_bio =
+      BIO_new_mem_buf(cert_pem.data(), static_cast<int>(cert_pem.size()));
+  X509* cert = PEM_read_bio_X509(cert_bio, nullptr, nullptr, nullptr);
+  BIO_free(cert_bio);
+  BIO* key_bio =
+      BIO_new_mem_buf(key_pem.data(), static_cast<int>(key_pem.size()));
+  EVP_PKEY* key = PEM_read_bio_PrivateKey(key_bio, nullptr, nullptr, nullptr);
+  BIO_free(key_bio);
+  const bool match = cert != nullptr && key != nullptr &&
+                     X509_check_private_key(cert, key) == 1;
+  X509_free(cert);
+  EVP_PKEY_free(key);
+  if (match) return absl::OkStatus();
+  return absl::UnavailableError(
+      "--tls_cert/--tls_key are no matching certificate and key (or not a "
+      "certificate and an unencrypted private key)");
+}
+
+// The server's credentials. TLS files are read here once, so that a missing
+// or non-PEM file stops the start with a clear error; from then on gRPC's
+// file watcher reads them again every tls_reload_interval and hands new
+// connections the new certificate, key and CA (rotation without a restart).
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeCredentials(
     const ServerOptions& options) {
   if (options.tls_cert.empty()) return grpc::InsecureServerCredentials();
@@ -80,19 +123,29 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeCredentials(
   if (!cert.ok()) return cert.status();
   absl::StatusOr<std::string> key = ReadPem("--tls_key", options.tls_key);
   if (!key.ok()) return key.status();
-  grpc::SslServerCredentialsOptions ssl;
-  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  if (absl::Status s = CheckKeyMatchesCertificate(*cert, *key); !s.ok()) {
+    return s;
+  }
   if (!options.tls_client_ca.empty()) {
     absl::StatusOr<std::string> ca =
         ReadPem("--tls_client_ca", options.tls_client_ca);
     if (!ca.ok()) return ca.status();
-    ssl.pem_root_certs = *ca;
-    ssl.client_certificate_request =
-        GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
-  } else {
-    ssl.client_certificate_request = GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE;
   }
-  return grpc::SslServerCredentials(ssl);
+  auto provider =
+      std::make_shared<grpc::experimental::FileWatcherCertificateProvider>(
+          options.tls_key, options.tls_cert, options.tls_client_ca,
+          static_cast<unsigned int>(
+              absl::ToInt64Seconds(options.tls_reload_interval)));
+  grpc::experimental::TlsServerCredentialsOptions tls(provider);
+  tls.watch_identity_key_cert_pairs();
+  if (!options.tls_client_ca.empty()) {
+    tls.watch_root_certs();
+    tls.set_cert_request_type(
+        GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+  } else {
+    tls.set_cert_request_type(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  }
+  return grpc::experimental::TlsServerCredentials(tls);
 }
 
 // Removes the reflection plugin from one builder. The plugin is registered
@@ -113,6 +166,176 @@ class WithoutReflection final : public grpc::ServerBuilderOption {
     }
   }
 };
+
+// accept(2) errors that mean "no descriptor or buffer now": the connection
+// stays in the kernel's backlog and is taken once one is free.
+bool IsResourceShortage(int error) {
+  return error == EMFILE || error == ENFILE || error == ENOBUFS ||
+         error == ENOMEM;
+}
+
+}  // namespace
+
+// The server's own accept loop. gRPC 1.51's listener stops for good at the
+// first accept4() error other than EAGAIN or ECONNABORTED (its on_read
+// jumps to its error path and never asks for the next readable event), so
+// one EMFILE under a descriptor flood would leave the server deaf after the
+// flood is gone. Here the listening socket is ours: on a shortage the loop
+// waits kRetry and accepts again, and each connection is handed to gRPC
+// through an external connection acceptor, with the server's credentials,
+// channel arguments and quota, and its peer address as usual.
+class HeadEyeServer::AcceptLoop {
+ public:
+  static constexpr absl::Duration kRetry = absl::Milliseconds(100);
+
+  // Binds and listens on `listen` ("host:port", port 0 picks one).
+  static absl::StatusOr<std::unique_ptr<AcceptLoop>> Listen(
+      const std::string& listen) {
+    const size_t colon = listen.rfind(':');
+    std::string host = listen.substr(0, colon);
+    const std::string port = listen.substr(colon + 1);
+    if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+      host = host.substr(1, host.size() - 2);
+    }
+    addrinfo hints = {};
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+    addrinfo* found = nullptr;
+    if (getaddrinfo(host.empty() ? nullptr : host.c_str(), port.c_str(), &hints,
+                    &found) != 0 ||
+        found == nullptr) {
+      return absl::UnavailableError(absl::StrCat(
+          "--listen: cannot resolve ", listen, " to a local address"));
+    }
+    auto loop = absl::WrapUnique(new AcceptLoop);
+    for (addrinfo* a = found; a != nullptr; a = a->ai_next) {
+      const int fd =
+          socket(a->ai_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+      if (fd < 0) continue;
+      const int one = 1;
+      setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+      if (bind(fd, a->ai_addr, a->ai_addrlen) == 0 &&
+          listen_fd_listen(fd) == 0) {
+        loop->fd_ = fd;
+        break;
+      }
+      close(fd);
+    }
+    freeaddrinfo(found);
+    if (loop->fd_ < 0) {
+      return absl::UnavailableError(
+          absl::StrCat("--listen: cannot listen on ", listen,
+                       " (address in use, or not an address of this machine)"));
+    }
+    sockaddr_storage bound = {};
+    socklen_t length = sizeof(bound);
+    getsockname(loop->fd_, reinterpret_cast<sockaddr*>(&bound), &length);
+    loop->port_ = ntohs(bound.ss_family == AF_INET6
+                            ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
+                            : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+    if (pipe2(loop->stop_pipe_, O_CLOEXEC) != 0) {
+      return absl::InternalError("cannot create the accept loop's pipe");
+    }
+    return loop;
+  }
+
+  ~AcceptLoop() {
+    Stop();
+    for (int fd : stop_pipe_) {
+      if (fd >= 0) close(fd);
+    }
+  }
+
+  int port() const { return port_; }
+  uint64_t shortages() const { return shortages_.load(); }
+
+  // Starts handing connections to `acceptor` on a thread of its own.
+  void Run(std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor>
+               acceptor) {
+    acceptor_ = std::move(acceptor);
+    thread_ = std::thread([this] { Loop(); });
+  }
+
+  // Stops accepting and closes the listening socket: new connections are
+  // refused from here on. Idempotent.
+  void Stop() {
+    if (thread_.joinable()) {
+      const char byte = 1;
+      [[maybe_unused]] ssize_t n = write(stop_pipe_[1], &byte, 1);
+      thread_.join();
+    }
+    if (fd_ >= 0) {
+      close(fd_);
+      fd_ = -1;
+    }
+  }
+
+ private:
+  AcceptLoop() = default;
+
+  // listen(2) with the largest backlog the kernel allows (it caps the
+  // value at net.core.somaxconn): connections wait there during a shortage.
+  static int listen_fd_listen(int fd) { return ::listen(fd, 65535); }
+
+  void Loop() {
+    pollfd fds[2] = {{fd_, POLLIN, 0}, {stop_pipe_[0], POLLIN, 0}};
+    int wait_ms = -1;
+    absl::Time last_report = absl::InfinitePast();
+    uint64_t unreported = 0;
+    for (;;) {
+      fds[0].events = wait_ms < 0 ? POLLIN : 0;
+      const int ready = poll(fds, 2, wait_ms);
+      if (ready < 0 && errno != EINTR) return;
+      if (fds[1].revents != 0) return;
+      wait_ms = -1;
+      for (;;) {
+        const int fd =
+            accept4(fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+        if (fd >= 0) {
+          grpc::experimental::ExternalConnectionAcceptor::
+              NewConnectionParameters connection;
+          connection.listener_fd = fd_;
+          connection.fd = fd;
+          acceptor_->HandleNewConnection(&connection);
+          continue;
+        }
+        const int error = errno;
+        if (error == EINTR || error == ECONNABORTED) continue;
+        if (IsResourceShortage(error)) {
+          shortages_.fetch_add(1);
+          ++unreported;
+          const absl::Time now = absl::Now();
+          if (now - last_report >= absl::Seconds(10)) {
+            Log(spdlog::level::warn,
+                absl::StrCat("accept: ", strerror(error), " (", unreported,
+                             " times since the last line); connections wait "
+                             "in the backlog, retried every ",
+                             absl::FormatDuration(kRetry)),
+                {{"event", "accept_shortage"},
+                 {"error", strerror(error)},
+                 {"times", unreported}});
+            last_report = now;
+            unreported = 0;
+          }
+          wait_ms = static_cast<int>(absl::ToInt64Milliseconds(kRetry));
+        }
+        // EAGAIN: nothing more to accept now. Anything else (the socket
+        // closed under us): wait for the next event or the stop.
+        break;
+      }
+    }
+  }
+
+  int fd_ = -1;
+  int port_ = 0;
+  int stop_pipe_[2] = {-1, -1};
+  std::atomic<uint64_t> shortages_{0};
+  std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor> acceptor_;
+  std::thread thread_;
+};
+
+namespace {
 
 ServiceOptions ServiceOptionsFrom(const ServerOptions& options) {
   ServiceOptions service;
@@ -175,8 +398,17 @@ absl::StatusOr<std::unique_ptr<HeadEyeServer>> HeadEyeServer::Start(
   server->models_ = *std::move(models);
   server->service_ = std::make_unique<HeadEyeServiceImpl>(
       server->models_.get(), ServiceOptionsFrom(options));
+  absl::StatusOr<std::unique_ptr<AcceptLoop>> accept_loop =
+      AcceptLoop::Listen(options.listen);
+  if (!accept_loop.ok()) return accept_loop.status();
+  server->accept_loop_ = *std::move(accept_loop);
+  server->port_ = server->accept_loop_->port();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, *credentials, &server->port_);
+  std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor> acceptor =
+      builder.experimental().AddExternalConnectionAcceptor(
+          grpc::ServerBuilder::experimental_type::ExternalConnectionType::
+              FROM_FD,
+          *credentials);
   builder.RegisterService(server->service_.get());
   if (!options.reflection) {
     builder.SetOption(std::make_unique<WithoutReflection>());
@@ -215,14 +447,15 @@ absl::StatusOr<std::unique_ptr<HeadEyeServer>> HeadEyeServer::Start(
       ToChannelArgMs(options.keepalive_min_client_interval));
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
   server->server_ = builder.BuildAndStart();
-  if (server->server_ == nullptr || server->port_ == 0) {
+  if (server->server_ == nullptr) {
     return absl::UnavailableError(absl::StrCat(
-        "--listen: cannot listen on ", options.listen,
+        "--listen: cannot serve on ", options.listen,
         options.tls_cert.empty()
-            ? " (address in use, or not an address of this machine)"
-            : " (address in use, not an address of this machine, or "
-              "--tls_cert/--tls_key are no matching certificate and key)"));
+            ? ""
+            : " (--tls_cert/--tls_key may be no matching certificate and "
+              "key)"));
   }
+  server->accept_loop_->Run(std::move(acceptor));
   if (!options.metrics_listen.empty()) {
     absl::StatusOr<std::unique_ptr<MetricsHttpServer>> metrics =
         MetricsHttpServer::Start(options.metrics_listen,
@@ -240,8 +473,21 @@ absl::StatusOr<std::unique_ptr<HeadEyeServer>> HeadEyeServer::Start(
   return server;
 }
 
+HeadEyeServer::HeadEyeServer() = default;
+
 HeadEyeServer::~HeadEyeServer() {
   if (server_ != nullptr && !shut_down_) Shutdown(absl::ZeroDuration());
+}
+
+void HeadEyeServer::BeginDrain() {
+  if (grpc::HealthCheckServiceInterface* health =
+          server_->GetHealthCheckService()) {
+    health->SetServingStatus(false);
+  }
+}
+
+uint64_t HeadEyeServer::accept_shortages() const {
+  return accept_loop_ != nullptr ? accept_loop_->shortages() : 0;
 }
 
 void HeadEyeServer::Shutdown(absl::Duration grace) {
@@ -249,11 +495,10 @@ void HeadEyeServer::Shutdown(absl::Duration grace) {
   shut_down_ = true;
   service_->BeginShutdown();
   // First tell load balancers and probes (and Watch callers), then stop
-  // accepting calls; in-flight calls keep running until the deadline.
-  if (grpc::HealthCheckServiceInterface* health =
-          server_->GetHealthCheckService()) {
-    health->SetServingStatus(false);
-  }
+  // accepting connections and calls; in-flight calls keep running until the
+  // deadline.
+  BeginDrain();
+  accept_loop_->Stop();
   server_->Shutdown(
       std::chrono::system_clock::now() +
       std::chrono::milliseconds(absl::ToInt64Milliseconds(grace)));
@@ -262,8 +507,28 @@ void HeadEyeServer::Shutdown(absl::Duration grace) {
   metrics_http_.reset();
 }
 
+// Raises the soft descriptor limit to the hard one: a connection costs a
+// descriptor, and the soft limit (often 1024) is the first thing a
+// connection flood exhausts. Returns "soft -> new (hard H)" for the log.
+std::string RaiseDescriptorLimit() {
+  rlimit limit = {};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0) return "unknown";
+  const rlim_t before = limit.rlim_cur;
+  if (limit.rlim_cur < limit.rlim_max) {
+    limit.rlim_cur = limit.rlim_max;
+    if (setrlimit(RLIMIT_NOFILE, &limit) != 0) limit.rlim_cur = before;
+  }
+  const auto show = [](rlim_t v) {
+    return v == RLIM_INFINITY ? std::string("unlimited") : absl::StrCat(v);
+  };
+  return before == limit.rlim_cur
+             ? show(limit.rlim_cur)
+             : absl::StrCat(show(before), "->", show(limit.rlim_cur));
+}
+
 int RunServer(const ServerOptions& options,
               const std::function<void()>& wait_for_stop) {
+  const std::string descriptor_limit = RaiseDescriptorLimit();
   absl::StatusOr<spdlog::level::level_enum> level =
       ParseLogLevel(options.log_level);
   SetUpLogging(level.value_or(spdlog::level::info),
@@ -319,6 +584,8 @@ int RunServer(const ServerOptions& options,
           DurationOrNever(options.max_connection_age, "unlimited"),
           " max_connection_age_grace=",
           absl::FormatDuration(options.max_connection_age_grace),
+          " drain_window=", absl::FormatDuration(options.drain_window),
+          " open_files_limit=", descriptor_limit,
           " log_level=", options.log_level, " log_format=", options.log_format),
       {{"event", "start"},
        {"address", address},
@@ -340,6 +607,28 @@ int RunServer(const ServerOptions& options,
   wait_for_stop();
 
   const absl::Time stop_start = absl::Now();
+  if (options.drain_window > absl::ZeroDuration()) {
+    // Health first, while calls are still served: probes and balancers
+    // that poll it see NOT_SERVING and move away before the listener
+    // closes.
+    (*server)->BeginDrain();
+    Log(spdlog::level::info,
+        absl::StrCat("draining: health NOT_SERVING, calls still served for "
+                     "up to ",
+                     absl::FormatDuration(options.drain_window)),
+        {{"event", "draining"},
+         {"drain_window_ms", absl::ToInt64Milliseconds(options.drain_window)}});
+    const absl::Time end = stop_start + options.drain_window;
+    absl::Time idle_since = absl::Now();
+    while (absl::Now() < end) {
+      if ((*server)->service().streams_in_flight() > 0) {
+        idle_since = absl::Now();
+      } else if (absl::Now() - idle_since >= kDrainIdleEnd) {
+        break;
+      }
+      absl::SleepFor(absl::Milliseconds(10));
+    }
+  }
   const int64_t in_flight = (*server)->service().streams_in_flight();
   Log(spdlog::level::info,
       absl::StrCat("stopping: health NOT_SERVING, refusing new calls; ",
@@ -349,10 +638,15 @@ int RunServer(const ServerOptions& options,
   (*server)->Shutdown(options.shutdown_grace);
   const double ms = absl::ToDoubleMilliseconds(absl::Now() - stop_start);
   const uint64_t frames = (*server)->service().frames_generated();
+  const uint64_t shortages = (*server)->accept_shortages();
   Log(spdlog::level::info,
       absl::StrCat("stopped in ", absl::StrFormat("%.1f", ms), " ms; ", frames,
-                   " frames served in all"),
-      {{"event", "stopped"}, {"ms", ms}, {"frames", frames}});
+                   " frames served in all; ", shortages,
+                   " accepts postponed for want of a descriptor"),
+      {{"event", "stopped"},
+       {"ms", ms},
+       {"frames", frames},
+       {"accept_shortages", shortages}});
   server->reset();  // Reports rate-limited log lines not yet reported.
   return 0;
 }

@@ -3,7 +3,8 @@
 //
 // headeye-server minus flag parsing and signals: the gRPC server with the
 // HeadEyeService, the standard health service (grpc.health.v1) and server
-// reflection (unless switched off), its limits (docs/reliability.md), TLS,
+// reflection (when switched on), its own accept loop (which outlives a
+// descriptor shortage), its limits (docs/reliability.md), TLS,
 // the Prometheus endpoint, and its orderly shutdown. main() fills
 // ServerOptions and calls RunServer; tests and the bench start a
 // HeadEyeServer in-process.
@@ -11,6 +12,7 @@
 #ifndef HEADEYE_SERVER_SERVER_H_
 #define HEADEYE_SERVER_SERVER_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -59,6 +61,13 @@ class HeadEyeServer {
   const HeadEyeServiceImpl& service() const { return *service_; }
   const ModelRegistry& models() const { return *models_; }
 
+  // Health turns NOT_SERVING ("" and kServiceName) while calls are still
+  // accepted and served: the start of the drain window.
+  void BeginDrain();
+  // How often accept() found no descriptor (or buffer) free; each time the
+  // connection waited in the backlog and was accepted on a retry.
+  uint64_t accept_shortages() const;
+
   // The orderly stop: health turns NOT_SERVING, new calls are refused, calls
   // in flight get `grace` to finish and are cancelled after it. Blocks until
   // every call is done. Call once, from a normal thread (not a signal
@@ -66,8 +75,10 @@ class HeadEyeServer {
   void Shutdown(absl::Duration grace);
 
  private:
-  HeadEyeServer() = default;
+  class AcceptLoop;
+  HeadEyeServer();
 
+  std::unique_ptr<AcceptLoop> accept_loop_;
   std::unique_ptr<const ModelRegistry> models_;
   std::unique_ptr<HeadEyeServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;

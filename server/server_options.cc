@@ -121,6 +121,19 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
         absl::StrCat("--shutdown_grace: must be in [0, 596h] (e.g. 10s); got ",
                      absl::FormatDuration(options.shutdown_grace)));
   }
+  if (absl::Status s =
+          CheckDuration("--drain_window", options.drain_window,
+                        absl::ZeroDuration(), /*zero_allowed=*/true, "5s");
+      !s.ok()) {
+    return s;
+  }
+  if (options.tls_reload_interval < absl::Seconds(1) ||
+      options.tls_reload_interval > absl::Hours(24)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tls_reload_interval: must be in [1s, 24h] (e.g. 60s); "
+                     "got ",
+                     absl::FormatDuration(options.tls_reload_interval)));
+  }
   if (options.max_connection_age != absl::ZeroDuration() &&
       !CheckDuration("--max_connection_age", options.max_connection_age,
                      absl::Milliseconds(1), false, "300s")

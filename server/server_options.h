@@ -93,6 +93,20 @@ inline constexpr absl::Duration kDefaultKeepaliveMinClientInterval =
 inline constexpr int kDefaultShutdownGraceSeconds = 10;
 inline constexpr absl::Duration kDefaultShutdownGrace =
     absl::Seconds(kDefaultShutdownGraceSeconds);
+// --drain_window: after SIGTERM, how long health reports NOT_SERVING while
+// the server still accepts and serves calls, so that load balancers and
+// probes see the change before the listener closes. The window ends early
+// once no headeye.v1 stream has been in flight for kDrainIdleEnd (an idle
+// server has nobody to drain).
+inline constexpr int kDefaultDrainWindowSeconds = 5;
+inline constexpr absl::Duration kDefaultDrainWindow =
+    absl::Seconds(kDefaultDrainWindowSeconds);
+inline constexpr absl::Duration kDrainIdleEnd = absl::Milliseconds(250);
+// --tls_reload_interval: how often the TLS files are checked for a new
+// certificate, key or client CA (rotation without a restart).
+inline constexpr int kDefaultTlsReloadIntervalSeconds = 60;
+inline constexpr absl::Duration kDefaultTlsReloadInterval =
+    absl::Seconds(kDefaultTlsReloadIntervalSeconds);
 // --max_connection_age: connections are closed (GOAWAY, in-flight calls
 // finish) after this long, so clients re-resolve and load spreads onto new
 // replicas. 0 = unlimited.
@@ -149,6 +163,10 @@ struct ServerOptions {
   // Time in-flight calls get after SIGTERM/SIGINT, [0, 596h]; calls running
   // then are cancelled.
   absl::Duration shutdown_grace = kDefaultShutdownGrace;
+  // After SIGTERM/SIGINT, health is NOT_SERVING but calls are still
+  // accepted and served for this long, [0, 596h]; 0 = refuse at once. Ends
+  // early once no stream has been in flight for kDrainIdleEnd.
+  absl::Duration drain_window = kDefaultDrainWindow;
   // Maximum connection age, 0 (unlimited) or [1ms, 596h]; gRPC jitters it
   // by +-10 % per connection.
   absl::Duration max_connection_age = kDefaultMaxConnectionAge;
@@ -164,8 +182,12 @@ struct ServerOptions {
   std::string tls_cert;
   std::string tls_key;
   std::string tls_client_ca;
-  // Serve grpc.reflection.v1alpha (for grpcurl, buf curl).
-  bool reflection = true;
+  // How often those files are read again, [1s, 24h]: a changed certificate
+  // and key (or CA) is served to new connections from then on.
+  absl::Duration tls_reload_interval = kDefaultTlsReloadInterval;
+  // Serve grpc.reflection.v1alpha (for grpcurl, buf curl); off by default,
+  // since it hands any client the whole schema.
+  bool reflection = false;
   // "host:port" for the Prometheus endpoint (GET /metrics, plain HTTP);
   // empty = none; port 0 picks a free port (logged at start-up).
   std::string metrics_listen;

@@ -26,8 +26,9 @@ headeye_test(headeye_script_service_test LABEL server
 # --model NAME=FILE: start-up errors, models served by name, ListModels.
 headeye_test(headeye_models_test LABEL server SOURCES models_test.cc
   LIBS headeye::client headeye::wire headeye::model_file)
-# Hostile load on the real binary: forged and flooding log lines.
-foreach(suite logs)
+# Hostile load on the real binary: forged and flooding log lines; descriptor
+# floods, the drain window, certificate rotation.
+foreach(suite logs server)
   headeye_test(headeye_hostile_${suite}_test LABEL server
     SOURCES hostile_${suite}_test.cc
     LIBS headeye_server headeye::wire headeye_health_proto)

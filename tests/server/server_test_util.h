@@ -40,7 +40,8 @@ class SharedServerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     server_ = new ServerProcess;
-    ASSERT_TRUE(server_->Start());
+    // Reflection on: ServiceTest lists the methods as a generic tool does.
+    ASSERT_TRUE(server_->Start({"--reflection"}));
   }
   static void TearDownTestSuite() {
     delete server_;

@@ -34,8 +34,9 @@ TEST(ShutdownTest, SigtermLetsInFlightStreamsCompleteAndExitsZero) {
   const int scale = TestTimeScale();
   const milliseconds grace(3000 * scale);
   ServerProcess server;
-  ASSERT_TRUE(server.Start(
-      {"--shutdown_grace=" + std::to_string(grace.count()) + "ms"}));
+  ASSERT_TRUE(
+      server.Start({"--shutdown_grace=" + std::to_string(grace.count()) + "ms",
+                    "--drain_window=0"}));
 
   // A Watch stream sees the health change as it happens. It never ends on
   // its own, so it also stands for a call that outlives the grace.

@@ -276,11 +276,11 @@ grpc::StatusCode ReflectionCall(const std::shared_ptr<grpc::Channel>& channel) {
   return result.status.error_code();
 }
 
-TEST(ReflectionTest, OnByDefaultAndOffWithReflectionFalse) {
+TEST(ReflectionTest, OffByDefaultAndOnWithReflection) {
   ServerProcess on;
-  ASSERT_TRUE(on.Start());
+  ASSERT_TRUE(on.Start({"--reflection"}));
   ServerProcess off;
-  ASSERT_TRUE(off.Start({"--reflection=false"}));
+  ASSERT_TRUE(off.Start());
   // (The port file can appear before the start-up line has been read.)
   EXPECT_TRUE(off.process().WaitForStderr("no reflection", milliseconds(5000)));
   EXPECT_NE(ReflectionCall(on.NewChannel()), grpc::StatusCode::UNIMPLEMENTED);
