@@ -48,10 +48,15 @@ inline constexpr int kMinMaxReceiveMessageBytes = 256;
 inline constexpr int kMaxMaxReceiveMessageBytes = 64 << 20;
 // --memory_quota_mib: gRPC's ResourceQuota for the transport's buffers.
 // gRPC 1.51 reads a whole message before it checks its size, so this quota
-// is what bounds an oversized request: at 2 MiB a 100 MiB request raised
-// the peak RSS by 2.8 MB (4 MiB: 8 MB, 16 MiB: 15-22 MB, 128 MiB: 104 MB)
-// before gRPC reset its stream (RESOURCE_EXHAUSTED).
-inline constexpr int kDefaultMemoryQuotaMib = 2;
+// is what bounds an oversized request (at 2 MiB a 100 MiB request raised
+// the peak RSS by 2.8 MB, 16 MiB: 15-22 MB, 128 MiB: 104 MB). But the quota
+// is shared by every connection, and under pressure gRPC refuses valid
+// traffic itself (GOAWAY "Buffers full", stream resets) where the server
+// never sees it: at 2 MiB, 87 of 160 valid 290 KB scripts sent 32 at a
+// time failed; from 4 MiB on none did (bench/results/hostile-load.md). 8 is
+// twice that threshold and keeps an oversized request's cost near the
+// size of the quota.
+inline constexpr int kDefaultMemoryQuotaMib = 8;
 // --max_threads: gRPC's ResourceQuota thread limit (its pollers and
 // executor threads).
 inline constexpr int kDefaultMaxThreads = 64;

@@ -27,8 +27,8 @@ headeye_test(headeye_script_service_test LABEL server
 headeye_test(headeye_models_test LABEL server SOURCES models_test.cc
   LIBS headeye::client headeye::wire headeye::model_file)
 # Hostile load on the real binary: forged and flooding log lines; descriptor
-# floods, the drain window, certificate rotation.
-foreach(suite logs server)
+# floods, the drain window, certificate rotation; the memory quota.
+foreach(suite logs server quota)
   headeye_test(headeye_hostile_${suite}_test LABEL server
     SOURCES hostile_${suite}_test.cc
     LIBS headeye_server headeye::wire headeye_health_proto)
