@@ -47,7 +47,7 @@ test_packages=(
   # The hardening suites: certificates for the TLS tests, the reference
   # Prometheus parser for the metrics test, clang and libFuzzer for
   # scripts/fuzz.sh.
-  openssl python3-prometheus-client clang-14 libclang-rt-14-dev
+  openssl python3-prometheus-client clang-14 libclang-rt-14-dev nginx-light python3-h2
 )
 packages=("${main_packages[@]}")
 [ "$profile" = all ] && packages+=("${test_packages[@]}")

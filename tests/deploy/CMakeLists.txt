@@ -14,3 +14,12 @@ set_tests_properties(deploy.manifests PROPERTIES
 add_test(NAME deploy.apt_sources
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apt_sources_test.sh)
 set_tests_properties(deploy.apt_sources PROPERTIES LABELS deploy TIMEOUT 60)
+
+# The pod's nginx front (deploy/nginx/nginx.conf) in front of the real
+# server: an HTTP/2 rapid-reset flood gets GOAWAY and leaves the server's
+# memory and a good client's calls alone.
+add_test(NAME deploy.front
+  COMMAND ${HEADEYE_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/front_test.py)
+set_tests_properties(deploy.front PROPERTIES
+  LABELS deploy TIMEOUT 180
+  ENVIRONMENT "HEADEYE_SERVER=$<TARGET_FILE:headeye-server>")
