@@ -55,7 +55,10 @@ LABEL io.headeye.stage="runtime" \
       org.opencontainers.image.description="headeye-server (gRPC head and eye gaze-shift animation) and the headeye CLI"
 
 COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
-RUN apt-get update -qq \
+# nginx-light is the pod's front (deploy/nginx/nginx.conf; the Kubernetes
+# Deployment runs it as a second container of this image).
+RUN echo nginx-light >>/tmp/runtime-packages.txt \
+ && apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive xargs -a /tmp/runtime-packages.txt \
       apt-get install -y -qq --no-install-recommends \
  && apt-get clean \
@@ -69,6 +72,7 @@ RUN groupadd --system --gid 10001 headeye \
       --home-dir /nonexistent --shell /usr/sbin/nologin headeye
 
 COPY --from=build /out/bin/ /usr/local/bin/
+COPY deploy/nginx/nginx.conf /etc/headeye/nginx.conf
 
 USER 10001:10001
 EXPOSE 50051

@@ -39,9 +39,10 @@ spec:
     spec:
       automountServiceAccountToken: false
       enableServiceLinks: false
-      # Longer than the preStop pause (5 s) plus the server's --shutdown_grace
-      # (20 s below), so that in-flight streams finish before the kubelet's
-      # SIGKILL; tests/deploy/manifest_test.py checks the sum.
+      # Longer than the preStop pause (5 s) plus the server's --drain_window
+      # (5 s) and --shutdown_grace (20 s below), and than the front's pause
+      # (31 s), so that in-flight streams finish before the kubelet's
+      # SIGKILL; tests/deploy/manifest_test.py checks the sums.
       terminationGracePeriodSeconds: 35
       securityContext:
         runAsNonRoot: true
@@ -60,6 +61,11 @@ spec:
               app.kubernetes.io/name: headeye
               app.kubernetes.io/component: server
       volumes:
+        # nginx's pid file and temporary files (the root is read-only).
+        - name: front-tmp
+          emptyDir:
+            medium: Memory
+            sizeLimit: 16Mi
         # kustomize appends the content hash to the ConfigMap's name and
         # rewrites this reference, so a changed model file rolls the pods
         # (the server loads its models once, at start-up).
@@ -67,13 +73,73 @@ spec:
           configMap:
             name: headeye-models
       containers:
+        # The front: nginx (deploy/nginx/nginx.conf, in the same image)
+        # takes the clients' HTTP/2 connections and passes each call to the
+        # server on loopback. It bounds what gRPC 1.51 does not: streams per
+        # connection in all (a rapid-reset flood gets GOAWAY after 1000),
+        # connections and calls per client address, descriptors.
+        - name: front
+          image: headeye:latest
+          imagePullPolicy: IfNotPresent
+          command: ["nginx", "-e", "stderr", "-c", "/etc/headeye/nginx.conf",
+                    "-g", "daemon off;"]
+          volumeMounts:
+            - name: front-tmp
+              mountPath: /tmp
+          ports:
+            - name: grpc
+              containerPort: 50051
+              protocol: TCP
+          # Native gRPC probes (Kubernetes 1.24+) ask grpc.health.v1.Health
+          # through the front, so they see both: the server answers SERVING
+          # while up and NOT_SERVING from SIGTERM on (its drain window), so a
+          # stopping pod leaves the Service's endpoints while it still serves.
+          startupProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 1
+            failureThreshold: 30
+          readinessProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 2
+            timeoutSeconds: 2
+            failureThreshold: 1
+          livenessProbe:
+            tcpSocket:
+              port: 50051
+            periodSeconds: 10
+            timeoutSeconds: 2
+            failureThreshold: 3
+          lifecycle:
+            # SIGTERM is nginx's fast stop, which would cut the streams the
+            # server is still finishing: the front outlives the server's
+            # preStop pause, drain window and shutdown grace (5 + 5 + 20 s).
+            preStop:
+              exec:
+                command: ["sleep", "31"]
+          resources:
+            requests:
+              cpu: 50m
+              memory: 16Mi
+            limits:
+              cpu: 500m
+              memory: 64Mi
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            runAsNonRoot: true
+            privileged: false
+            capabilities:
+              drop: ["ALL"]
         - name: headeye-server
           # kustomization.yaml's images: entry sets the registry and tag.
           image: headeye:latest
           imagePullPolicy: IfNotPresent
           # The image's ENTRYPOINT is headeye-server; these replace its CMD.
           args:
-            - --listen=0.0.0.0:50051
+            # Loopback only: every call comes through the front.
+            - --listen=127.0.0.1:50052
             # Per HTTP/2 connection; a client that needs more streams opens
             # more connections (gRPC does so itself).
             - --max_concurrent_streams=100
@@ -109,29 +175,14 @@ spec:
             - name: models
               mountPath: /models
               readOnly: true
-          ports:
-            - name: grpc
-              containerPort: 50051
-              protocol: TCP
-          # Native gRPC probes (Kubernetes 1.24+) ask grpc.health.v1.Health;
-          # the server answers SERVING while up and NOT_SERVING from SIGTERM
-          # on, so a stopping pod leaves the Service's endpoints at once.
-          startupProbe:
-            grpc:
-              port: 50051
-            periodSeconds: 1
-            failureThreshold: 30
-          readinessProbe:
-            grpc:
-              port: 50051
-            periodSeconds: 5
-            timeoutSeconds: 2
-            failureThreshold: 1
+          # The server's own liveness, on loopback (the kubelet's gRPC probe
+          # cannot reach 127.0.0.1), with the CLI's health check.
           livenessProbe:
-            grpc:
-              port: 50051
+            exec:
+              command: ["/usr/local/bin/headeye", "health",
+                        "--target=127.0.0.1:50052", "--deadline=2s"]
             periodSeconds: 10
-            timeoutSeconds: 2
+            timeoutSeconds: 3
             failureThreshold: 3
           lifecycle:
             # Endpoint removal and SIGTERM race each other; the pause keeps

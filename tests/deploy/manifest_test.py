@@ -131,8 +131,11 @@ class ManifestTest(unittest.TestCase):
         cls.image = dockerfile()
         cls.deployment = cls.docs[("Deployment", "headeye")]
         cls.pod = cls.deployment["spec"]["template"]["spec"]
-        (cls.container,) = cls.pod["containers"]
+        containers = {c["name"]: c for c in cls.pod["containers"]}
+        cls.container = containers["headeye-server"]
+        cls.front = containers["front"]
         cls.args = parse_args(cls.container["args"])
+        cls.nginx = (ROOT / "deploy" / "nginx" / "nginx.conf").read_text()
 
     def effective(self, flag):
         """The flag's value in the Deployment, else the server's default."""
@@ -141,7 +144,7 @@ class ManifestTest(unittest.TestCase):
         return self.flags[flag][1].strip('"')
 
     def container_port(self):
-        (port,) = self.container["ports"]
+        (port,) = self.front["ports"]
         return port
 
     def test_kustomization_lists_every_manifest(self):
@@ -163,8 +166,8 @@ class ManifestTest(unittest.TestCase):
     def test_every_argument_is_a_server_flag_with_a_valid_value(self):
         for name, value in self.args.items():
             self.assertIn(name, self.flags, f"the Deployment passes --{name}, which the server lacks")
-        self.assertRegex(self.args["listen"], r"^(0\.0\.0\.0|\[::\]):\d+$",
-                         "a pod must listen on all its addresses, not loopback")
+        self.assertRegex(self.args["listen"], r"^127\.0\.0\.1:\d+$",
+                         "the server listens on loopback; the front takes the pod's port")
         self.assertGreater(int(self.args["max_concurrent_streams"]), 0)
         self.assertIn(self.args["log_level"], ("trace", "debug", "info", "warn", "error"))
         self.assertIn(self.args["log_level"], self.flags["log_level"][0])
@@ -202,29 +205,42 @@ class ManifestTest(unittest.TestCase):
 
     def test_ports_agree_everywhere(self):
         port = self.container_port()
-        listen_port = int(self.args["listen"].rsplit(":", 1)[1])
-        self.assertEqual(port["containerPort"], listen_port)
+        front_port = port["containerPort"]
         self.assertEqual(port["protocol"], "TCP")
-        self.assertIn(listen_port, self.image["expose"])
+        self.assertIn(front_port, self.image["expose"])
         default_port = int(self.flags["listen"][1].strip('"').rsplit(":", 1)[1])
-        self.assertEqual(listen_port, default_port,
+        self.assertEqual(front_port, default_port,
                          "the image's HEALTHCHECK and clients assume the default port")
-        for probe in ("startupProbe", "readinessProbe", "livenessProbe"):
-            grpc = self.container[probe]["grpc"]
-            self.assertEqual(grpc["port"], listen_port, probe)
+        # nginx listens on the pod's port and passes calls to the server's.
+        self.assertRegex(self.nginx, rf"listen 0\.0\.0\.0:{front_port} http2;")
+        self.assertIn(f"server {self.args['listen']};", self.nginx)
+        for probe in ("startupProbe", "readinessProbe"):
+            grpc = self.front[probe]["grpc"]
+            self.assertEqual(grpc["port"], front_port, probe)
             # The server reports its overall health under the empty name.
             self.assertEqual(grpc.get("service", ""), "", probe)
-            self.assertNotIn("httpGet", self.container[probe])
-            self.assertNotIn("exec", self.container[probe])
+        self.assertEqual(self.front["livenessProbe"]["tcpSocket"]["port"], front_port)
+        # The server's own liveness asks its loopback address.
+        command = self.container["livenessProbe"]["exec"]["command"]
+        self.assertIn(f"--target={self.args['listen']}", command)
+        self.assertNotIn("ports", self.container)
         for name in ("headeye", "headeye-headless"):
             service = self.docs[("Service", name)]
             (service_port,) = service["spec"]["ports"]
-            self.assertIn(service_port["targetPort"], (port["name"], listen_port), name)
-            self.assertEqual(service_port["port"], listen_port, name)
+            self.assertIn(service_port["targetPort"], (port["name"], front_port), name)
+            self.assertEqual(service_port["port"], front_port, name)
 
     def test_security_settings(self):
+        for container in (self.container, self.front):
+            with self.subTest(container["name"]):
+                self.check_security(container["securityContext"])
+        # nginx writes only under /tmp, an emptyDir.
+        (mount,) = self.front["volumeMounts"]
+        self.assertEqual(mount["mountPath"], "/tmp")
+        self.assertNotRegex(self.nginx.replace("/tmp/nginx", ""), r"\s/(var|run|etc)/\S*;")
+
+    def check_security(self, security):
         pod_security = self.pod["securityContext"]
-        security = self.container["securityContext"]
         self.assertIs(pod_security["runAsNonRoot"], True)
         self.assertIs(security["runAsNonRoot"], True)
         self.assertEqual(pod_security["runAsUser"], self.image["uid"])
@@ -237,26 +253,38 @@ class ManifestTest(unittest.TestCase):
         self.assertIs(self.pod["automountServiceAccountToken"], False)
 
     def test_resources(self):
-        resources = self.container["resources"]
+        for container in (self.container, self.front):
+            self.check_resources(container["resources"])
+
+    def check_resources(self, resources):
         for kind in ("cpu", "memory"):
             request = parse_quantity(resources["requests"][kind])
             limit = parse_quantity(resources["limits"][kind])
             self.assertGreater(request, 0, kind)
             self.assertLessEqual(request, limit, kind)
 
-    def test_termination_grace_outlasts_the_server_shutdown(self):
-        grace = parse_duration(self.effective("shutdown_grace"))
-        pre_stop = 0.0
-        hook = self.container.get("lifecycle", {}).get("preStop", {})
+    def pre_stop(self, container):
+        hook = container.get("lifecycle", {}).get("preStop", {})
         if "exec" in hook:
             command = hook["exec"]["command"]
             self.assertEqual(command[0], "sleep")
-            pre_stop = float(command[1])
-        elif "sleep" in hook:
-            pre_stop = float(hook["sleep"]["seconds"])
+            return float(command[1])
+        if "sleep" in hook:
+            return float(hook["sleep"]["seconds"])
+        return 0.0
+
+    def test_termination_grace_outlasts_the_server_shutdown(self):
+        grace = parse_duration(self.effective("shutdown_grace"))
+        drain = parse_duration(self.effective("drain_window"))
+        server_stop = self.pre_stop(self.container) + drain + grace
         # The kubelet counts the preStop hook inside the grace period, so the
         # SIGKILL comes terminationGracePeriodSeconds after the hook starts.
-        self.assertGreater(self.pod["terminationGracePeriodSeconds"], pre_stop + grace)
+        self.assertGreater(self.pod["terminationGracePeriodSeconds"], server_stop)
+        # The front (SIGTERM is nginx's fast stop) outlives the server's stop
+        # and goes before the SIGKILL.
+        front_stop = self.pre_stop(self.front)
+        self.assertGreater(front_stop, server_stop)
+        self.assertGreater(self.pod["terminationGracePeriodSeconds"], front_stop)
 
     def test_services(self):
         labels = self.deployment["spec"]["template"]["metadata"]["labels"]
