@@ -886,7 +886,10 @@ absl::Status Runner::StartServer(int port) {
   std::vector<std::string> argv = {
       options_.server_binary, absl::StrCat("--listen=127.0.0.1:", port),
       "--port_file=" + port_file_, "--log_level=warn",
-      "--shutdown_grace=" + absl::FormatDuration(options_.shutdown_grace)};
+      "--shutdown_grace=" + absl::FormatDuration(options_.shutdown_grace),
+      // A SIGTERM here times the grace alone (server_args may set a drain
+      // window; tests/server/hostile_server_test.cc covers it).
+      "--drain_window=0"};
   argv.insert(argv.end(), options_.server_args.begin(),
               options_.server_args.end());
   absl::Status started;
