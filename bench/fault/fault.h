@@ -48,9 +48,8 @@ struct FaultOptions {
   // The server: `server_binary` started as a child on 127.0.0.1, port 0 the
   // first time and the same port on every restart, with --log_level=warn,
   // --shutdown_grace=shutdown_grace, --drain_window=0 and `server_args`
-  // appended; or, when
-  // `target` ("host:port") is set, an existing server (no faults then; its
-  // /proc figures are read when target_pid is set).
+  // appended; or, when `target` ("host:port") is set, an existing server
+  // (no faults then; its /proc figures are read when target_pid is set).
   std::string server_binary;
   std::vector<std::string> server_args;
   std::string target;
