@@ -156,6 +156,14 @@ void Metrics::LogLinesDropped(uint64_t lines) {
   log_lines_dropped_.fetch_add(lines, std::memory_order_relaxed);
 }
 
+void Metrics::ConnectionAccepted() {
+  connections_accepted_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Metrics::AcceptPostponed() {
+  accept_postponed_.fetch_add(1, std::memory_order_relaxed);
+}
+
 uint64_t Metrics::calls(Method method, absl::StatusCode code) const {
   return calls_[static_cast<int>(method)][static_cast<int>(code)].load(
       std::memory_order_relaxed);
@@ -238,6 +246,15 @@ std::string Metrics::Render() const {
          "Log lines about refused calls dropped by the rate limit.");
   absl::StrAppend(&out, "headeye_log_lines_dropped_total ",
                   log_lines_dropped_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_connections_accepted_total", "counter",
+         "Connections the server's accept loop handed to gRPC.");
+  absl::StrAppend(&out, "headeye_connections_accepted_total ",
+                  connections_accepted_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_accept_postponed_total", "counter",
+         "Times accept() found no descriptor or buffer free; the connection "
+         "waited in the backlog.");
+  absl::StrAppend(&out, "headeye_accept_postponed_total ",
+                  accept_postponed_.load(std::memory_order_relaxed), "\n");
   Header(&out, "headeye_build_info", "gauge",
          "Always 1; the labels say what is running.");
   absl::StrAppend(&out, "headeye_build_info{version=\"",

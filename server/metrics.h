@@ -18,6 +18,9 @@
 //                                        "request" for an unparsable body
 //   limit_rejections_total{limit}        counter: calls refused by a limit
 //   log_lines_dropped_total              counter: rate-limited log lines
+//   connections_accepted_total           counter: connections accepted
+//   accept_postponed_total               counter: accepts put off for want
+//                                        of a descriptor (EMFILE, ...)
 //   build_info{version,grpc_version}     gauge 1
 // and process_resident_memory_bytes, process_open_fds (from /proc).
 
@@ -68,6 +71,10 @@ class Metrics {
   // A call refused by a limit ("max_calls_total", "max_frames_per_call").
   void LimitRejected(absl::string_view limit);
   void LogLinesDropped(uint64_t lines);
+  // The server's accept loop: a connection taken, or accept() put off
+  // because no descriptor (or buffer) was free.
+  void ConnectionAccepted();
+  void AcceptPostponed();
 
   int64_t streams_in_flight() const {
     return streams_in_flight_.load(std::memory_order_relaxed);
@@ -96,6 +103,8 @@ class Metrics {
   std::atomic<uint64_t> frames_sent_{0};
   std::atomic<uint64_t> bytes_sent_{0};
   std::atomic<uint64_t> log_lines_dropped_{0};
+  std::atomic<uint64_t> connections_accepted_{0};
+  std::atomic<uint64_t> accept_postponed_{0};
   // Rare events (refusals): a map under a mutex is cheap enough.
   mutable std::mutex mutex_;
   std::map<std::string, uint64_t, std::less<>> rejected_by_field_;

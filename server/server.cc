@@ -250,10 +250,13 @@ class HeadEyeServer::AcceptLoop {
   int port() const { return port_; }
   uint64_t shortages() const { return shortages_.load(); }
 
-  // Starts handing connections to `acceptor` on a thread of its own.
-  void Run(std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor>
-               acceptor) {
+  // Starts handing connections to `acceptor` on a thread of its own,
+  // counting them in `metrics` (which must outlive Stop).
+  void Run(
+      std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor> acceptor,
+      Metrics* metrics) {
     acceptor_ = std::move(acceptor);
+    metrics_ = metrics;
     thread_ = std::thread([this] { Loop(); });
   }
 
@@ -298,12 +301,14 @@ class HeadEyeServer::AcceptLoop {
           connection.listener_fd = fd_;
           connection.fd = fd;
           acceptor_->HandleNewConnection(&connection);
+          metrics_->ConnectionAccepted();
           continue;
         }
         const int error = errno;
         if (error == EINTR || error == ECONNABORTED) continue;
         if (IsResourceShortage(error)) {
           shortages_.fetch_add(1);
+          metrics_->AcceptPostponed();
           ++unreported;
           const absl::Time now = absl::Now();
           if (now - last_report >= absl::Seconds(10)) {
@@ -332,6 +337,7 @@ class HeadEyeServer::AcceptLoop {
   int stop_pipe_[2] = {-1, -1};
   std::atomic<uint64_t> shortages_{0};
   std::unique_ptr<grpc::experimental::ExternalConnectionAcceptor> acceptor_;
+  Metrics* metrics_ = nullptr;
   std::thread thread_;
 };
 
@@ -455,7 +461,7 @@ absl::StatusOr<std::unique_ptr<HeadEyeServer>> HeadEyeServer::Start(
             : " (--tls_cert/--tls_key may be no matching certificate and "
               "key)"));
   }
-  server->accept_loop_->Run(std::move(acceptor));
+  server->accept_loop_->Run(std::move(acceptor), &server->service_->metrics());
   if (!options.metrics_listen.empty()) {
     absl::StatusOr<std::unique_ptr<MetricsHttpServer>> metrics =
         MetricsHttpServer::Start(options.metrics_listen,

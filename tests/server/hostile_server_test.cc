@@ -83,9 +83,31 @@ TEST(HostileServerTest, DescriptorLimitRaisedToTheHardLimitAtStart) {
 // More connections than the server has descriptors: accept() fails with
 // EMFILE while they are held; once they close, a new connection is served
 // within 2 s (gRPC 1.51's own listener never accepted again).
+// The value of the sample `name` (no labels) at the /metrics address the
+// start-up line in `log` names; -1 when absent.
+double ScrapeSample(const std::string& log, const std::string& name) {
+  std::smatch match;
+  if (!std::regex_search(
+          log, match,
+          std::regex(R"(metrics: (http://127\.0\.0\.1:\d+/metrics))"))) {
+    return -1;
+  }
+  const SubprocessResult result = RunSubprocess(
+      {"/usr/bin/python3", "-c",
+       "import sys, urllib.request; "
+       "sys.stdout.write(urllib.request.urlopen(sys.argv[1]).read().decode())",
+       match[1]});
+  for (const std::string& line : SplitLines(result.stdout_text)) {
+    if (line.rfind(name + " ", 0) == 0)
+      return std::stod(line.substr(name.size()));
+  }
+  return -1;
+}
+
 TEST(HostileServerTest, AcceptsAgainWithinTwoSecondsOfDescriptorsReturning) {
   ServerProcess server;
-  ASSERT_TRUE(server.Start());
+  ASSERT_TRUE(server.Start({"--metrics_listen=127.0.0.1:0"}));
+  ASSERT_TRUE(server.process().WaitForStderr("/metrics;", milliseconds(5000)));
   const pid_t pid = server.process().pid();
   ASSERT_TRUE(PlanOnNewConnection(server, milliseconds(5000)).ok());
   const int open = OpenDescriptors(pid);
@@ -122,6 +144,9 @@ TEST(HostileServerTest, AcceptsAgainWithinTwoSecondsOfDescriptorsReturning) {
   for (int i = 0; i < 20; ++i) {
     EXPECT_TRUE(PlanOnNewConnection(server, milliseconds(3000)).ok()) << i;
   }
+  const std::string log = server.Log();
+  EXPECT_GT(ScrapeSample(log, "headeye_accept_postponed_total"), 0);
+  EXPECT_GE(ScrapeSample(log, "headeye_connections_accepted_total"), 20 + 1);
   const SubprocessResult exit = server.Stop(SIGTERM);
   EXPECT_TRUE(exit.ok()) << exit.Describe();
   EXPECT_THAT(exit.stderr_text,
