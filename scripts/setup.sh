@@ -50,6 +50,9 @@ test_packages=(
   openssl python3-prometheus-client clang-14 libclang-rt-14-dev clang-format
   # The C# binding's test (bindings/csharp): the Mono compiler and runtime.
   mono-mcs mono-runtime
+  # The hostile-load suites: nginx as the pod's HTTP/2 front, and the
+  # rapid-reset tool's HTTP/2 library.
+  nginx-light python3-h2
 )
 packages=("${main_packages[@]}")
 [ "$profile" = all ] && packages+=("${test_packages[@]}")
