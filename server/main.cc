@@ -98,7 +98,7 @@ ABSL_FLAG(absl::Duration, max_connection_age_grace,
           "long to finish before they are cancelled, e.g. 120s.");
 ABSL_FLAG(uint32_t, max_frames_per_call,
           headeye::server::kDefaultMaxFramesPerCall,
-          "Most frames one gaze-script call may produce, [1, 3600000].");
+          "Most frames one gaze-script call may produce, [1, 3600001].");
 ABSL_FLAG(std::string, tls_cert, "",
           "PEM certificate chain of the server; with --tls_key, serve TLS "
           "instead of plaintext.");

@@ -19,6 +19,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "common/heap.h"
+#include "headeye/model/limits.h"
 #include "spdlog/common.h"
 
 namespace headeye::server {
@@ -131,8 +132,8 @@ inline constexpr int kDefaultMaxConnectionAgeGraceSeconds = 120;
 inline constexpr absl::Duration kDefaultMaxConnectionAgeGrace =
     absl::Seconds(kDefaultMaxConnectionAgeGraceSeconds);
 // --max_frames_per_call: the most frames one call may ask for; the
-// contract's cap for gaze scripts (N <= 3,600,000).
-inline constexpr uint32_t kDefaultMaxFramesPerCall = 3'600'000;
+// contract's cap for gaze scripts (kMaxScriptFrames, an hour at 1000 fps).
+inline constexpr uint32_t kDefaultMaxFramesPerCall = kMaxScriptFrames;
 // --log_level: trace, debug, info, warn or error.
 inline constexpr char kDefaultLogLevel[] = "info";
 // --log_format: text or json.
@@ -189,7 +190,7 @@ struct ServerOptions {
   // Time calls in flight get once their connection is past its age,
   // [0, 596h]; calls running then are cancelled.
   absl::Duration max_connection_age_grace = kDefaultMaxConnectionAgeGrace;
-  // Most frames one call may produce, [1, 3,600,000]. Read by the calls
+  // Most frames one call may produce, [1, kMaxScriptFrames]. Read by the calls
   // whose length the client chooses freely (gaze scripts).
   uint32_t max_frames_per_call = kDefaultMaxFramesPerCall;
   // TLS: the server's certificate chain and private key (PEM files), both

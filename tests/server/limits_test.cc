@@ -294,11 +294,11 @@ TEST(LimitsTest, MaxConnectionAgeGivesCallsItsOwnGraceNotTheShutdownGrace) {
 
 TEST(LimitsTest, FrameCapIsAFlagWithTheContractsCeiling) {
   server::ServerOptions options;
-  EXPECT_EQ(options.max_frames_per_call, 3'600'000u);
+  EXPECT_EQ(options.max_frames_per_call, 3'600'001u);
   options.max_frames_per_call = 0;
   EXPECT_THAT(
       std::string(server::ValidateServerOptions(options).message()),
-      HasSubstr("--max_frames_per_call: must be in [1, 3600000]; got 0"));
+      HasSubstr("--max_frames_per_call: must be in [1, 3600001]; got 0"));
   ServerProcess server;
   ASSERT_TRUE(server.Start({"--max_frames_per_call=1000"}));
   ExpectStillServes(server);

@@ -167,20 +167,13 @@ const ErrorRow kErrorRows[] = {
      grpc::INVALID_ARGUMENT, "end_time_s", "end_time_s"},
     {"EndTimeNaN", [](v1::GazeScript* s) { s->set_end_time_s(kNaN); },
      grpc::INVALID_ARGUMENT, "end_time_s", "end_time_s"},
-    // 3600 s at 1000 fps: N = 3,600,001.
-    {"FramesOverTheCapByEndTime",
-     [](v1::GazeScript* s) {
-       s->set_fps(1000);
-       s->set_end_time_s(3600);
-     },
-     grpc::INVALID_ARGUMENT, "end_time_s", "3600000"},
     // The last target ends past 3600 s: the length is the targets', so fps.
     {"FramesOverTheCapByTargets",
      [](v1::GazeScript* s) {
        s->set_fps(1000);
        s->mutable_targets(1)->set_onset_s(3599.5);
      },
-     grpc::INVALID_ARGUMENT, "fps", "3600000"},
+     grpc::INVALID_ARGUMENT, "fps", "3600001"},
     {"FramesPerChunkTooLarge",
      [](v1::GazeScript* s) { s->set_frames_per_chunk(4097); },
      grpc::INVALID_ARGUMENT, "frames_per_chunk", "frames_per_chunk"},
@@ -332,6 +325,22 @@ TEST_F(SharedServerTest, BlinksAndPitchReachTheWire) {
   EXPECT_GT(max_closure, 0.5);  // At least one blink closes the lids.
   EXPECT_GT(max_pitch, 1.0);
   EXPECT_EQ(max_target, script.targets.size() - 1);
+}
+
+// The cap is an hour at the highest rate: end_time_s 3600 at 1000 fps is
+// N = 3,600,001 frames, accepted; its last frame is served alone.
+TEST_F(SharedServerTest, AnHourAtTheHighestRateIsServed) {
+  auto stub = server_->NewStub();
+  v1::GazeScript script = GoodScript();
+  script.set_fps(1000);
+  script.set_end_time_s(3600);
+  script.set_start_frame(3600000);
+  const ScriptResult result = ReadScript(*stub, script);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  ASSERT_EQ(result.chunks.size(), 1u);
+  ASSERT_EQ(result.chunks[0].frames_size(), 1);
+  EXPECT_EQ(result.chunks[0].frames(0).index(), 3600000u);
+  EXPECT_EQ(result.chunks[0].frames(0).time_s(), 3600.0);
 }
 
 // behaviour-spec 2.2 over the wire: one target at onset 0 from rest with
