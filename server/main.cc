@@ -42,6 +42,11 @@ ABSL_FLAG(int, max_calls_per_client, headeye::server::kDefaultMaxCallsPerClient,
           "mTLS identity) may hold; one more is refused with "
           "RESOURCE_EXHAUSTED and a retry hint. 0 = a quarter of "
           "--max_calls_total (at least 1). [0, 2147483647].");
+ABSL_FLAG(std::string, client_metadata_key, "",
+          "Behind a front that sets it (the pod's nginx): the request "
+          "metadata key whose value is the client for "
+          "--max_calls_per_client, e.g. x-headeye-client. Empty: the peer "
+          "address. Only where nothing but the front reaches the server.");
 ABSL_FLAG(absl::Duration, stream_stall_timeout,
           headeye::server::kDefaultStreamStallTimeout,
           "A stream none of whose writes completes for this long (the client "
@@ -272,6 +277,7 @@ int main(int argc, char** argv) {
   options.max_concurrent_streams = absl::GetFlag(FLAGS_max_concurrent_streams);
   options.max_calls_total = absl::GetFlag(FLAGS_max_calls_total);
   options.max_calls_per_client = absl::GetFlag(FLAGS_max_calls_per_client);
+  options.client_metadata_key = absl::GetFlag(FLAGS_client_metadata_key);
   options.stream_stall_timeout = absl::GetFlag(FLAGS_stream_stall_timeout);
   options.max_receive_message_bytes =
       absl::GetFlag(FLAGS_max_receive_message_bytes);

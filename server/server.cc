@@ -347,6 +347,7 @@ ServiceOptions ServiceOptionsFrom(const ServerOptions& options) {
   ServiceOptions service;
   service.max_calls_total = options.max_calls_total;
   service.max_calls_per_client = options.max_calls_per_client;
+  service.client_metadata_key = options.client_metadata_key;
   service.stream_stall_timeout = options.stream_stall_timeout;
   service.max_frames_per_call = options.max_frames_per_call;
   service.invalid_call_logs_per_second = options.invalid_call_logs_per_second;

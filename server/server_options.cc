@@ -4,6 +4,8 @@
 #include "server/server_options.h"
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/escaping.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace headeye::server {
@@ -30,6 +32,25 @@ absl::Status CheckDuration(const char* flag, absl::Duration value,
       absl::StrCat(flag, ": must be ", zero_allowed ? "0 (never) or " : "",
                    "in [", absl::FormatDuration(low), ", 596h] (e.g. ", example,
                    "); got ", absl::FormatDuration(value)));
+}
+
+// A key gRPC accepts as request metadata and a front can set: lowercase
+// letters, digits, '-', '_' and '.', not gRPC's own "grpc-" keys, not a
+// binary ("-bin") one.
+absl::Status CheckClientMetadataKey(const std::string& key) {
+  if (key.empty()) return absl::OkStatus();
+  constexpr size_t kMaxKeyBytes = 64;
+  bool ok = key.size() <= kMaxKeyBytes && !absl::StartsWith(key, "grpc-") &&
+            !absl::EndsWith(key, "-bin");
+  for (const char c : key) {
+    ok = ok && (absl::ascii_islower(c) || absl::ascii_isdigit(c) || c == '-' ||
+                c == '_' || c == '.');
+  }
+  if (ok) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "--client_metadata_key: must be empty or at most 64 of a-z, 0-9, '-', "
+      "'_', '.', not starting \"grpc-\" nor ending \"-bin\"; got \"",
+      absl::CEscape(key.substr(0, kMaxKeyBytes)), "\""));
 }
 
 }  // namespace
@@ -69,6 +90,10 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
   if (absl::Status s =
           CheckIntRange("--max_calls_per_client", options.max_calls_per_client,
                         0, std::numeric_limits<int32_t>::max());
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckClientMetadataKey(options.client_metadata_key);
       !s.ok()) {
     return s;
   }

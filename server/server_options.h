@@ -155,6 +155,10 @@ struct ServerOptions {
   // Of those, the most one client may hold, [0, 2^31 - 1]; 0 = the default
   // share (ServiceOptions::max_calls_per_client).
   int max_calls_per_client = kDefaultMaxCallsPerClient;
+  // The request metadata key a trusted front sets to the client's address
+  // (ServiceOptions::client_metadata_key); empty = the peer. Lowercase
+  // letters, digits, '-', '_' and '.', at most 64, not "grpc-" reserved.
+  std::string client_metadata_key;
   // 0 (never) or [1ms, 596h]: how long a stream's write may stay pending.
   absl::Duration stream_stall_timeout = kDefaultStreamStallTimeout;
   // Largest request message in bytes, [256, 64 MiB].

@@ -110,7 +110,20 @@ int CallsPerClient(const ServiceOptions& options) {
   return std::max(1, options.max_calls_total / kDefaultCallShareDivisor);
 }
 
-std::string ClientOf(const grpc::ServerContextBase& context) {
+std::string ClientOf(const grpc::ServerContextBase& context,
+                     const std::string& client_metadata_key) {
+  if (!client_metadata_key.empty()) {
+    const auto& metadata = context.client_metadata();
+    const auto it = metadata.find(client_metadata_key);
+    if (it != metadata.end() && !it->second.empty()) {
+      // Bounded: the value names a metrics label and log fields.
+      constexpr size_t kMaxForwardedClientBytes = 64;
+      return absl::StrCat(
+          "forwarded:", absl::string_view(it->second.data(),
+                                          std::min(it->second.size(),
+                                                   kMaxForwardedClientBytes)));
+    }
+  }
   const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
   if (auth != nullptr && auth->IsPeerAuthenticated()) {
     const std::vector<grpc::string_ref> identity = auth->GetPeerIdentity();
@@ -396,7 +409,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* HeadEyeServiceImpl::Synthesize(
     return stream;
   }
   stream->set_description(DescribeRequest(request));
-  const std::string client = ClientOf(*context);
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
   if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
     stream->Fail(admitted);
     return stream;
@@ -424,7 +437,7 @@ HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
     return stream;
   }
   stream->set_description(DescribeScript(request));
-  const std::string client = ClientOf(*context);
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
   if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
     stream->Fail(admitted);
     return stream;
@@ -470,7 +483,7 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
       ParseBody(*raw, kMalformedRequestMessage, &request);
   const std::string description =
       parsed.ok() ? DescribeRequest(request) : "unparsed";
-  const std::string client = ClientOf(*context);
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
   const absl::Status admission =
       parsed.ok() ? AdmitCall(client, context) : parsed;
   const bool admitted = parsed.ok() && admission.ok();

@@ -50,6 +50,12 @@ struct ServiceOptions {
   // A client is its peer address without the port, or under mutual TLS the
   // identity its certificate proves (ClientOf).
   int max_calls_per_client = 0;
+  // Behind a front that terminates the clients' connections (nginx in the
+  // pod), every call's peer is the front: the client is then this request
+  // metadata key's value, which the front sets to the client's address and
+  // overwrites if the client sent one. Empty: the peer, as above. Set it only
+  // where nothing but the front can reach the server.
+  std::string client_metadata_key;
   // A stream none of whose writes has completed for this long (the client
   // stopped reading, and flow control holds the server) is cancelled by the
   // server and its slot freed; 0 = never.
@@ -78,8 +84,10 @@ int CallsPerClient(const ServiceOptions& options);
 // Who a call counts against for max_calls_per_client: under mutual TLS
 // "x509:" and the identity the client's certificate proves; otherwise the
 // peer without its port ("ipv4:10.1.2.3", "ipv6:[::1]"; other transports
-// as gRPC names them).
-std::string ClientOf(const grpc::ServerContextBase& context);
+// as gRPC names them). With a `client_metadata_key` (ServiceOptions) that
+// the call carries, "forwarded:" and its value (at most 64 bytes kept).
+std::string ClientOf(const grpc::ServerContextBase& context,
+                     const std::string& client_metadata_key = "");
 // The peer part of ClientOf: `peer` (grpc::ServerContext::peer()) without
 // the port of an ipv4: or ipv6: address; anything else as it is.
 std::string ClientOfPeer(std::string peer);

@@ -156,6 +156,9 @@ spec:
             # Refuse (RESOURCE_EXHAUSTED) beyond this many calls in flight;
             # a held stream costs up to ~260 KiB against the 256 Mi limit.
             - --max_calls_total=250
+            # Every call comes through the front: the client a share is
+            # counted against is the address the front forwards.
+            - --client_metadata_key=x-headeye-client
             # Idle connections (probes, finished clients) close after this.
             - --max_connection_idle=2m
             # Prometheus text exposition at :9090/metrics (annotations above).

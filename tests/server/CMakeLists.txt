@@ -25,7 +25,7 @@ headeye_test(headeye_script_service_test LABEL server
   LIBS headeye_server headeye::wire headeye_health_proto)
 # Hostile load: a client's share of the call slots, the stall timeout.
 headeye_test(headeye_fair_share_test LABEL server SOURCES fair_share_test.cc
-  LIBS headeye::wire)
+  LIBS headeye_server headeye::wire)
 # --model NAME=FILE: start-up errors, models served by name, ListModels.
 headeye_test(headeye_models_test LABEL server SOURCES models_test.cc
   LIBS headeye::client headeye::wire headeye::model_file)

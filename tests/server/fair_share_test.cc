@@ -14,10 +14,12 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "proto/wire.h"
+#include "server/server_options.h"
 #include "tests/server/server_test_util.h"
 
 namespace headeye::testing {
@@ -186,6 +188,62 @@ TEST(FairShareTest, NeverReadStreamsOfOneClientLeaveAnotherServed) {
     call.context->TryCancel();
     call.reader->Finish();
   }
+}
+
+// Behind the pod's front every call's peer is the front; with
+// --client_metadata_key the client is the address the front forwards, so
+// the share is per client, not one share for the whole front.
+TEST(FairShareTest, ClientBehindTheFrontIsTheForwardedAddress) {
+  ServerProcess server;
+  ASSERT_TRUE(server.Start({"--max_calls_total=4", "--max_calls_per_client=2",
+                            "--client_metadata_key=x-headeye-client"}));
+  auto stub = StubFrom(server, "127.0.0.1");
+  auto start = [&](const char* client) {
+    Unread call;
+    call.context = std::make_unique<grpc::ClientContext>();
+    call.context->AddMetadata("x-headeye-client", client);
+    call.reader =
+        stub->Synthesize(call.context.get(), MakeRequest(30, 60, 1000));
+    return call;
+  };
+  std::vector<Unread> held;
+  for (int i = 0; i < 2; ++i) {
+    held.push_back(start("10.0.0.1"));
+    v1::HeadEyeFrame frame;
+    ASSERT_TRUE(held.back().reader->Read(&frame));
+  }
+  // The same forwarded client is past its share, though the peer is one.
+  Unread third = start("10.0.0.1");
+  v1::HeadEyeFrame frame;
+  EXPECT_FALSE(third.reader->Read(&frame));
+  const grpc::Status refused = third.reader->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(),
+              HasSubstr("client forwarded:10.0.0.1 is at its share"));
+  // Another client behind the same front is served in full.
+  Unread other = start("10.0.0.2");
+  int frames = 0;
+  while (other.reader->Read(&frame)) ++frames;
+  EXPECT_TRUE(other.reader->Finish().ok());
+  EXPECT_EQ(frames, 60001);
+  for (Unread& call : held) {
+    call.context->TryCancel();
+    call.reader->Finish();
+  }
+}
+
+TEST(FairShareTest, ClientMetadataKeyMustBeAPlainLowercaseKey) {
+  for (const char* bad :
+       {"X-Client", "grpc-client", "client-bin", "a b", "k\n"}) {
+    server::ServerOptions options;
+    options.client_metadata_key = bad;
+    EXPECT_THAT(std::string(server::ValidateServerOptions(options).message()),
+                HasSubstr("--client_metadata_key: must be empty or"))
+        << bad;
+  }
+  server::ServerOptions options;
+  options.client_metadata_key = "x-headeye-client";
+  EXPECT_TRUE(server::ValidateServerOptions(options).ok());
 }
 
 }  // namespace
