@@ -22,6 +22,7 @@
 #include "headeye/calibration/options.h"
 #include "headeye/calibration/simulate.h"
 #include "headeye/model/plan.h"
+#include "model/internal/parameters.h"
 
 namespace headeye::calibration {
 namespace {
