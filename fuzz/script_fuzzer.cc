@@ -8,7 +8,7 @@
 // send a few chunks through the wire. Besides the sanitizers' checks, it
 // traps when:
 //  - validation disagrees with the contract's ranges, checked here on their
-//    own (docs/model.md, "Validation"): a script it accepts has a field out
+//    own (docs/scripts.md, "Validation"): a script it accepts has a field out
 //    of range, or a refusal is not INVALID_ARGUMENT, or names a path (in its
 //    payload and its message) other than the first offence in the
 //    contract's order (the frame cap N <= 3,600,001 and frames_per_chunk

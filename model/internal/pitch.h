@@ -3,8 +3,8 @@
 //
 // The vertical dimension the paper did not measure (behaviour-spec 2.5): the
 // oculomotor range as a closed curve in (yaw, pitch) and the head's vertical
-// share of a gaze shift. Both are the project's decisions; docs/model.md,
-// "Gaze scripts", gives the human data they rest on.
+// share of a gaze shift. Both are the project's decisions; docs/scripts.md,
+// "The vertical decisions", gives the human data they rest on.
 
 #ifndef HEADEYE_MODEL_INTERNAL_PITCH_H_
 #define HEADEYE_MODEL_INTERNAL_PITCH_H_

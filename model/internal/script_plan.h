@@ -33,7 +33,7 @@ namespace headeye {
 inline constexpr double kMaxTableAmplitudeDeg = 90.0;
 
 // NATURAL's continuation of the motion in flight at a shift's onset
-// (behaviour-spec 2.4 and N3; docs/model.md, "Gaze scripts"). Head and
+// (behaviour-spec 2.4 and N3; docs/scripts.md, "Per mode"). Head and
 // desired gaze are each the previous motion braked to rest plus the new
 // movement from where the braking ends:
 //   H(tau)  = Qh(tau) + head_change * MinimumJerk((tau - t_H2) / T^H_2),

@@ -2,11 +2,11 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // A second implementation of gaze scripts (behaviour-spec 2.1-2.7 with the
-// project's vertical decisions of docs/model.md, "Gaze scripts"), written
-// from the text on top of the reference single-shift model
-// (reference_model.h) and sharing no code with model/: its own shift chain,
-// its own oculomotor ellipse, recomputed on every call. The script suites
-// compare the library's frames with it.
+// project's vertical decisions of docs/scripts.md, "The vertical
+// decisions"), written from the text on top of the reference single-shift
+// model (reference_model.h) and sharing no code with model/: its own shift
+// chain, its own oculomotor ellipse, recomputed on every call. The script
+// suites compare the library's frames with it.
 
 #ifndef HEADEYE_TESTS_MODEL_REFERENCE_SCRIPT_H_
 #define HEADEYE_TESTS_MODEL_REFERENCE_SCRIPT_H_
@@ -20,7 +20,7 @@
 
 namespace headeye::testing::reference {
 
-// The decisions under test (docs/model.md): the ellipse's vertical
+// The decisions under test (docs/scripts.md): the ellipse's vertical
 // semi-axis is 0.8 of the horizontal 50 degrees, the head's vertical share
 // 0.6 of its horizontal one.
 inline constexpr double kOmrPitchDeg = 0.8 * kOmrDeg;
