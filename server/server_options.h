@@ -34,9 +34,10 @@ inline constexpr int kMaxMaxConcurrentStreams =
 // --max_calls_total: headeye.v1 calls (Synthesize and Plan) in flight at
 // once over all connections; one more is refused with RESOURCE_EXHAUSTED.
 // Health checks and reflection are not counted. A stream held by a slow
-// reader costs 120-260 KiB of server RSS, and under the 2 MiB quota below
-// gRPC began resetting streams past about 475 held streams
-// (docs/reliability.md); 250 stays clear of both and of the pod's 256 Mi.
+// reader costs 120-260 KiB of server RSS, and under a 2 MiB quota (the
+// earlier default) gRPC began resetting streams past about 475 held streams
+// (bench/results/reliability.md); 250 stays clear of both and of the pod's
+// 256 Mi.
 inline constexpr int kDefaultMaxCallsTotal = 250;
 // --max_calls_per_client: the most of those one client (peer address, or
 // mTLS identity) may hold; 0 = a quarter of --max_calls_total, at least 1.

@@ -102,7 +102,7 @@ inline constexpr char kMalformedScriptMessage[] =
 
 // SynthesizeScript's frames per FrameChunk when the script asks for 0,
 // chosen from the service bench's chunk-size sweep (docs/performance.md,
-// "Gaze scripts"): frames per server CPU-second rise up to 64-256 frames
+// "SynthesizeScript"): frames per server CPU-second rise up to 64-256 frames
 // per chunk and fall past 1024, and a chunk of 256 is about 23 KB.
 inline constexpr uint32_t kDefaultFramesPerChunk = 256;
 
