@@ -3,10 +3,10 @@
 //
 // Test certificates made with openssl in a temporary directory: a CA
 // ("ca"), a server certificate for 127.0.0.1 and localhost signed by it
-// ("server"), a client certificate signed by it ("client"), and a client
-// certificate from a CA the server does not trust ("stranger", from
-// "other_ca"). Path("server.pem"), Path("server.key") and so on name the
-// files; Pem() reads one.
+// ("server"), two client certificates signed by it ("client", "client2"),
+// and a client certificate from a CA the server does not trust
+// ("stranger", from "other_ca"). Path("server.pem"), Path("server.key") and
+// so on name the files; Pem() reads one.
 
 #ifndef HEADEYE_TESTS_SUPPORT_CERTIFICATES_H_
 #define HEADEYE_TESTS_SUPPORT_CERTIFICATES_H_
@@ -37,6 +37,7 @@ class TestCertificates {
           MakeSigned("server", "ca", "headeye-server",
                      "subjectAltName=IP:127.0.0.1,DNS:localhost") &&
           MakeSigned("client", "ca", "headeye-client", "") &&
+          MakeSigned("client2", "ca", "headeye-client-2", "") &&
           MakeSigned("stranger", "other_ca", "stranger", "");
   }
   bool ok() const { return ok_; }
