@@ -56,6 +56,7 @@ function(_headeye_c_collect target)
 endfunction()
 _headeye_c_collect(headeye_wire)
 _headeye_c_collect(headeye_model_file)
+_headeye_c_collect(headeye_strict_json)
 list(REMOVE_DUPLICATES headeye_c_external)
 
 set(headeye_c_objects)

@@ -29,6 +29,7 @@
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.pb.h"
 #include "proto/model_file.h"
+#include "proto/strict_json.h"
 #include "proto/wire.h"
 
 struct headeye_clip {
@@ -60,6 +61,26 @@ void SetError(const std::string& message) noexcept {
   }
 }
 void ClearError() noexcept { last_error.clear(); }
+
+// "<path>: <what> (line:column)" for a strict-JSON refusal that names a
+// field, "script_json: not JSON: <line:column>: <what>" otherwise.
+std::string StrictJsonError(const absl::Status& status) {
+  const std::string message(status.message());
+  const auto path = status.GetPayload(kFieldPayloadUrl);
+  // The message is "LINE:COLUMN: PATH: what".
+  const size_t place_end = message.find(": ");
+  const std::string place =
+      place_end == std::string::npos ? "" : message.substr(0, place_end);
+  if (path.has_value() && place_end != std::string::npos) {
+    const std::string field(*path);
+    const std::string prefix = absl::StrCat(place, ": ", field, ": ");
+    if (absl::StartsWith(message, prefix)) {
+      return absl::StrCat(field, ": ", message.substr(prefix.size()), " (",
+                          place, ")");
+    }
+  }
+  return absl::StrCat("script_json: not JSON: ", message);
+}
 
 // "<path>: <what>" for protobuf's JSON parse errors, which spell a field's
 // path "(targets[0].yaw_deg): ..." or, for an unknown field, "... name:
@@ -169,6 +190,14 @@ absl::StatusOr<Clip> MakeClip(const char* script_json, const char* model_json) {
     model_name = loaded->name;
   }
   v1::GazeScript proto;
+  // Text protobuf would read as one of two things it says (a key twice, a
+  // field in both spellings, a trailing comma) is refused first, as the CLI
+  // refuses it.
+  if (const absl::Status strict =
+          wire::CheckStrictJson(script_json, *proto.GetDescriptor());
+      !strict.ok()) {
+    return absl::InvalidArgumentError(StrictJsonError(strict));
+  }
   if (const auto parsed =
           google::protobuf::util::JsonStringToMessage(script_json, &proto);
       !parsed.ok()) {

@@ -91,10 +91,19 @@ INSTANTIATE_TEST_SUITE_P(
     Matrix, BadScriptTest,
     ::testing::Values(
         BadScript{"null_script", nullptr, "", "script_json: NULL"},
-        BadScript{"empty_text", "", "", "script_json: not a"},
+        BadScript{"empty_text", "", "",
+                  "script_json: not JSON: 1:1: (top level): expected a JSON "
+                  "object"},
         BadScript{"not_json", "{\"fps\": 60,", "",
-                  "script_json: not a headeye.v1.GazeScript in proto3 JSON: "
-                  "Unexpected end of string"},
+                  "script_json: not JSON: 1:12: (top level): expected a "
+                  "double-quoted key"},
+        BadScript{"key_twice", R"({"fps": 30, "fps": 60, "targets": [{}]})", "",
+                  "fps: "},
+        BadScript{"both_spellings",
+                  R"({"fps": 60, "targets": [{"yawDeg": 30, "yaw_deg": -30}]})",
+                  "", "targets[0].yaw_deg: "},
+        BadScript{"trailing_comma", R"({"fps": 60, "targets": [{}],})", "",
+                  "script_json: not JSON: 1:"},
         BadScript{"unknown_field", R"({"fps": 60, "targetz": []})", "",
                   "targetz: unknown field"},
         BadScript{"wrong_type", R"({"fps": "fast", "targets": []})", "",
