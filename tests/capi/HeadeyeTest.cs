@@ -53,7 +53,7 @@ public static class HeadeyeTest
         if (m == null || !m.StartsWith("targets[0].yaw_deg must be"))
             return "out-of-range yaw: " + (m ?? "no error");
         m = Thrown(() => Headeye.Clip.FromJson("{\"fps\": 60,"));
-        if (m == null || !m.StartsWith("script_json: not a"))
+        if (m == null || !m.StartsWith("script_json: not JSON: "))
             return "bad JSON: " + (m ?? "no error");
         m = Thrown(() => clip.Evaluate(clip.FrameCount - 1, new Headeye.Frame[2]));
         if (m == null || !m.StartsWith("count: ")) return "past the end: " + (m ?? "no error");
