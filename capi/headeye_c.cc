@@ -28,6 +28,7 @@
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 #include "headeye/v1/headeye.pb.h"
+#include "proto/frame_encoder.h"
 #include "proto/model_file.h"
 #include "proto/strict_json.h"
 #include "proto/wire.h"
@@ -124,40 +125,15 @@ std::string ScriptError(const absl::Status& status) {
   return absl::StrCat(field, ": ", message);
 }
 
-int32_t EyePhaseNumber(EyePhase phase) {
-  switch (phase) {
-    case EyePhase::kLatency:
-      return v1::EYE_PHASE_LATENCY;
-    case EyePhase::kSaccade:
-      return v1::EYE_PHASE_SACCADE;
-    case EyePhase::kVor:
-      return v1::EYE_PHASE_VOR;
-    case EyePhase::kFixation:
-      return v1::EYE_PHASE_FIXATION;
-  }
-  return v1::EYE_PHASE_UNSPECIFIED;
-}
-
-int32_t HeadPhaseNumber(HeadPhase phase) {
-  switch (phase) {
-    case HeadPhase::kLatency:
-      return v1::HEAD_PHASE_LATENCY;
-    case HeadPhase::kMovement:
-      return v1::HEAD_PHASE_MOVEMENT;
-    case HeadPhase::kHold:
-      return v1::HEAD_PHASE_HOLD;
-  }
-  return v1::HEAD_PHASE_UNSPECIFIED;
-}
-
 void ToC(const Frame& f, headeye_frame* out) {
   out->index = f.index;
   out->time_s = f.time_s;
   out->head_yaw_deg = f.head_yaw_deg;
   out->eye_yaw_deg = f.eye_yaw_deg;
   out->gaze_yaw_deg = f.gaze_yaw_deg;
-  out->eye_phase = EyePhaseNumber(f.eye_phase);
-  out->head_phase = HeadPhaseNumber(f.head_phase);
+  // The proto's enum numbers, as the contract says.
+  out->eye_phase = wire::EyePhaseToProto(f.eye_phase);
+  out->head_phase = wire::HeadPhaseToProto(f.head_phase);
   out->head_pitch_deg = f.head_pitch_deg;
   out->eye_pitch_deg = f.eye_pitch_deg;
   out->gaze_pitch_deg = f.gaze_pitch_deg;
