@@ -80,13 +80,15 @@ TEST(LimitsTest, A100MiBRequestCostsLessThan12MBOfServerMemory) {
       << big.status.error_message();
   const long after = PeakRssKib(server.process().pid());
   // The production bound is for the production build; the sanitizers'
-  // allocators (ASan's quarantine and padding, TSan's shadow) get more.
+  // allocators (ASan's quarantine and padding, TSan's shadow of every byte
+  // the quota lets in) get more. Without the quota the growth would be the
+  // message's 100 MB and more, past either bound.
   // Measured growth, eight runs each: 1.7-4.4 MB with glibc's heap defaults,
   // 2.1-5.2 MB with the server's default --heap_retain_mib=64 (the freed
   // read buffers stay in the heap); without the memory quota it would be
   // about the message, 100 MB. At the default --memory_quota_mib=8 the
   // growth was 8.3-9.1 MB in three runs.
-  constexpr long kBoundKib = kSanitizedAllocator ? 20 * 1000 : 12 * 1000;
+  constexpr long kBoundKib = kSanitizedAllocator ? 48 * 1000 : 12 * 1000;
   EXPECT_LT(after - before, kBoundKib)
       << "peak RSS " << before << " KiB -> " << after << " KiB";
   ExpectStillServes(server);
