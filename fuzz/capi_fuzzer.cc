@@ -6,7 +6,7 @@
 // follows it, if there is a NUL, is the model JSON (else model_json is
 // NULL). Besides the sanitizers' checks, it traps when:
 //  - headeye_clip_from_json returns NULL with no error, or a clip with one;
-//  - a clip's frame count is outside [1, 3600000];
+//  - a clip's frame count is outside [1, kMaxScriptFrames];
 //  - headeye_clip_evaluate serves a range it must refuse (first >= N,
 //    first + count > N, out NULL: each -1 with the error naming its
 //    argument, out untouched) or refuses one it must serve;
@@ -26,6 +26,7 @@
 
 #include "fuzz/model_checks.h"
 #include "headeye/c/headeye.h"
+#include "headeye/model/limits.h"
 
 namespace {
 
@@ -103,7 +104,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   Check(headeye_last_error()[0] == '\0');
   const uint32_t n = headeye_clip_frame_count(clip);
-  Check(n >= 1 && n <= 3600000);
+  Check(n >= 1 && n <= headeye::kMaxScriptFrames);
 
   // The start, the end and the middle, in pieces that cross the C API's
   // own buffer of 128 frames.
