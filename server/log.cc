@@ -149,37 +149,49 @@ LogField::LogField(absl::string_view k, uint64_t v)
 LogField::LogField(absl::string_view k, double v)
     : key(k), value(FormatShortest(v)), is_number(std::isfinite(v)) {}
 
+namespace {
+
+// The escapes text and JSON lines share: a backslash and the three
+// whitespace controls as \\ \n \r \t. False (nothing appended) for any
+// other byte.
+bool AppendShortEscape(unsigned char c, std::string* out) {
+  switch (c) {
+    case '\\':
+      *out += "\\\\";
+      return true;
+    case '\n':
+      *out += "\\n";
+      return true;
+    case '\r':
+      *out += "\\r";
+      return true;
+    case '\t':
+      *out += "\\t";
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
 std::string JsonQuote(absl::string_view text) {
   std::string out = "\"";
   out.reserve(text.size() + 2);
   for (size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c < 0x80) {
-      switch (c) {
-        case '"':
-          out += "\\\"";
-          break;
-        case '\\':
-          out += "\\\\";
-          break;
-        case '\n':
-          out += "\\n";
-          break;
-        case '\r':
-          out += "\\r";
-          break;
-        case '\t':
-          out += "\\t";
-          break;
-        default:
-          if (c < 0x20 || c == 0x7F) {
-            static constexpr char kHex[] = "0123456789abcdef";
-            out += "\\u00";
-            out += kHex[c >> 4];
-            out += kHex[c & 0xF];
-          } else {
-            out += static_cast<char>(c);
-          }
+      if (c == '"') {
+        out += "\\\"";
+      } else if (!AppendShortEscape(c, &out)) {
+        if (c < 0x20 || c == 0x7F) {
+          static constexpr char kHex[] = "0123456789abcdef";
+          out += "\\u00";
+          out += kHex[c >> 4];
+          out += kHex[c & 0xF];
+        } else {
+          out += static_cast<char>(c);
+        }
       }
       ++i;
       continue;
@@ -213,25 +225,12 @@ std::string TextEscape(absl::string_view text) {
       }
       continue;
     }
-    switch (c) {
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7F) {
-          AppendHexEscape(c, &out);
-        } else {
-          out.push_back(static_cast<char>(c));
-        }
+    if (!AppendShortEscape(c, &out)) {
+      if (c < 0x20 || c == 0x7F) {
+        AppendHexEscape(c, &out);
+      } else {
+        out.push_back(static_cast<char>(c));
+      }
     }
     ++i;
   }
