@@ -118,6 +118,10 @@ __attribute__((always_inline)) inline void EvaluateMode(const GazePlan& plan,
   } else {
     EvaluateShapes<kMode>(plan, t, f);
   }
+  // A single shift's target is at infinity: both eyes turn alike.
+  f->left_eye_yaw_deg = f->eye_yaw_deg;
+  f->right_eye_yaw_deg = f->eye_yaw_deg;
+  f->target_yaw_deg = plan.request.angle_deg + 0.0;
 }
 
 // The body of EvaluateAt and EvaluateFrame, inlined into both so that a

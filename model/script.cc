@@ -703,7 +703,14 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     const ShiftPlan& s = plan.shifts[cursor->shift];
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
     f->target_index = static_cast<uint32_t>(k);
+    f->target_yaw_deg = s.target.yaw_deg + 0.0;
+    f->target_pitch_deg = s.target.pitch_deg + 0.0;
   }
+  // Targets at infinity: both eyes turn alike.
+  f->left_eye_yaw_deg = f->eye_yaw_deg;
+  f->right_eye_yaw_deg = f->eye_yaw_deg;
+  f->left_eye_pitch_deg = f->eye_pitch_deg;
+  f->right_eye_pitch_deg = f->eye_pitch_deg;
   if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
   }

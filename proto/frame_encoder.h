@@ -29,9 +29,9 @@ v1::EyePhase EyePhaseToProto(EyePhase phase);
 v1::HeadPhase HeadPhaseToProto(HeadPhase phase);
 
 // The most bytes one encoded HeadEyeFrame takes: three varints of at most
-// five bytes and two of one, with their one-byte tags, and eight doubles of
-// nine.
-inline constexpr size_t kMaxFrameBytes = 3 * 6 + 2 * 2 + 8 * 9;
+// five bytes and two of one, with their one-byte tags, eleven doubles with
+// one-byte tags (fields 2-15) and five with two-byte tags (16-20).
+inline constexpr size_t kMaxFrameBytes = 3 * 6 + 2 * 2 + 11 * 9 + 5 * 10;
 
 // The serialized HeadEyeFrame of `frame` into `out`, which must have room
 // for kMaxFrameBytes; returns its length (at most that). Bytes of `out`
@@ -46,7 +46,7 @@ size_t EncodeFrame(const Frame& frame, char* out);
 size_t EncodeFrameChunk(absl::Span<const Frame> frames, char* out);
 
 // An upper bound on the serialized FrameChunk of `frame_count` frames:
-// kMaxFrameBytes and two bytes of tag and length a frame.
+// kMaxFrameBytes and three bytes of tag and length a frame.
 size_t MaxFrameChunkBytes(size_t frame_count);
 
 // EncodeFrameChunk's bytes appended to `out`.

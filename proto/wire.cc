@@ -170,6 +170,14 @@ void FrameToProto(const Frame& frame, v1::HeadEyeFrame* proto) {
   proto->set_gaze_pitch_deg(frame.gaze_pitch_deg);
   proto->set_eyelid_closure(frame.eyelid_closure);
   proto->set_target_index(frame.target_index);
+  proto->set_left_eye_yaw_deg(frame.left_eye_yaw_deg);
+  proto->set_right_eye_yaw_deg(frame.right_eye_yaw_deg);
+  proto->set_left_eye_pitch_deg(frame.left_eye_pitch_deg);
+  proto->set_right_eye_pitch_deg(frame.right_eye_pitch_deg);
+  proto->set_target_yaw_deg(frame.target_yaw_deg);
+  proto->set_target_pitch_deg(frame.target_pitch_deg);
+  proto->set_fixation_distance_m(frame.fixation_distance_m);
+  proto->set_upper_lid_deg(frame.upper_lid_deg);
 }
 
 absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto) {
@@ -184,6 +192,14 @@ absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto) {
   frame.gaze_pitch_deg = proto.gaze_pitch_deg();
   frame.eyelid_closure = proto.eyelid_closure();
   frame.target_index = proto.target_index();
+  frame.left_eye_yaw_deg = proto.left_eye_yaw_deg();
+  frame.right_eye_yaw_deg = proto.right_eye_yaw_deg();
+  frame.left_eye_pitch_deg = proto.left_eye_pitch_deg();
+  frame.right_eye_pitch_deg = proto.right_eye_pitch_deg();
+  frame.target_yaw_deg = proto.target_yaw_deg();
+  frame.target_pitch_deg = proto.target_pitch_deg();
+  frame.fixation_distance_m = proto.fixation_distance_m();
+  frame.upper_lid_deg = proto.upper_lid_deg();
   switch (proto.eye_phase()) {
     case v1::EYE_PHASE_LATENCY:
       frame.eye_phase = EyePhase::kLatency;
@@ -222,6 +238,20 @@ absl::StatusOr<Frame> FrameFromProto(const v1::HeadEyeFrame& proto) {
   return frame;
 }
 
+namespace {
+
+Vec3 ToModel(const v1::Vec3& proto) {
+  return {proto.x_m(), proto.y_m(), proto.z_m()};
+}
+
+void Vec3ToProto(const Vec3& v, v1::Vec3* proto) {
+  proto->set_x_m(v.x_m);
+  proto->set_y_m(v.y_m);
+  proto->set_z_m(v.z_m);
+}
+
+}  // namespace
+
 GazeScript ToModel(const v1::GazeScript& proto) {
   GazeScript script;
   script.targets.reserve(proto.targets_size());
@@ -231,7 +261,17 @@ GazeScript ToModel(const v1::GazeScript& proto) {
     target.yaw_deg = t.yaw_deg();
     target.pitch_deg = t.pitch_deg();
     target.display_time_s = t.display_time_s();
-    script.targets.push_back(target);
+    if (t.has_position()) target.position = ToModel(t.position());
+    target.path.reserve(t.path_size());
+    for (const v1::TargetKey& k : t.path()) {
+      TargetKey key;
+      key.time_s = k.time_s();
+      key.yaw_deg = k.yaw_deg();
+      key.pitch_deg = k.pitch_deg();
+      if (k.has_position()) key.position = ToModel(k.position());
+      target.path.push_back(key);
+    }
+    script.targets.push_back(std::move(target));
   }
   script.start.head_yaw_deg = proto.start().head_yaw_deg();
   script.start.head_pitch_deg = proto.start().head_pitch_deg();
@@ -242,6 +282,17 @@ GazeScript ToModel(const v1::GazeScript& proto) {
   script.end_time_s = proto.end_time_s();
   script.blinks = proto.blinks();
   script.seed = proto.seed();
+  script.rig.interocular_m = proto.rig().interocular_m();
+  if (proto.rig().has_eye_midpoint()) {
+    script.rig.eye_midpoint = ToModel(proto.rig().eye_midpoint());
+  }
+  const v1::Life& life = proto.life();
+  script.life.microsaccades = life.microsaccades();
+  script.life.lids_follow_gaze = life.lids_follow_gaze();
+  script.life.blink_eye_dip = life.blink_eye_dip();
+  script.life.corrective_saccades = life.corrective_saccades();
+  script.life.variability = life.variability();
+  script.blink_rate_per_min = proto.blink_rate_per_min();
   return script;
 }
 
@@ -267,6 +318,14 @@ v1::GazeScript ScriptToProto(const GazeScript& script, uint32_t start_frame,
     target->set_yaw_deg(t.yaw_deg);
     target->set_pitch_deg(t.pitch_deg);
     target->set_display_time_s(t.display_time_s);
+    if (t.position) Vec3ToProto(*t.position, target->mutable_position());
+    for (const TargetKey& k : t.path) {
+      v1::TargetKey* key = target->add_path();
+      key->set_time_s(k.time_s);
+      key->set_yaw_deg(k.yaw_deg);
+      key->set_pitch_deg(k.pitch_deg);
+      if (k.position) Vec3ToProto(*k.position, key->mutable_position());
+    }
   }
   v1::GazePose* start = proto.mutable_start();
   start->set_head_yaw_deg(script.start.head_yaw_deg);
@@ -281,6 +340,24 @@ v1::GazeScript ScriptToProto(const GazeScript& script, uint32_t start_frame,
   proto.set_blinks(script.blinks);
   proto.set_seed(script.seed);
   proto.set_frames_per_chunk(frames_per_chunk);
+  if (script.rig.interocular_m != 0.0 || script.rig.eye_midpoint) {
+    v1::Rig* rig = proto.mutable_rig();
+    rig->set_interocular_m(script.rig.interocular_m);
+    if (script.rig.eye_midpoint) {
+      Vec3ToProto(*script.rig.eye_midpoint, rig->mutable_eye_midpoint());
+    }
+  }
+  const Life& life = script.life;
+  if (life.microsaccades || life.lids_follow_gaze || life.blink_eye_dip ||
+      life.corrective_saccades || life.variability) {
+    v1::Life* out = proto.mutable_life();
+    out->set_microsaccades(life.microsaccades);
+    out->set_lids_follow_gaze(life.lids_follow_gaze);
+    out->set_blink_eye_dip(life.blink_eye_dip);
+    out->set_corrective_saccades(life.corrective_saccades);
+    out->set_variability(life.variability);
+  }
+  proto.set_blink_rate_per_min(script.blink_rate_per_min);
   return proto;
 }
 

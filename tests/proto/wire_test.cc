@@ -326,9 +326,10 @@ TEST(WireScriptTest, FrameFields8To12CrossBothWaysBitForBit) {
   EXPECT_EQ(Bits(back->eye_yaw_deg), Bits(3.5e-17));
 }
 
-// A single shift's frame leaves 8-12 at 0, so its bytes are what they were
-// before the fields existed (no field 8-12 on the wire).
-TEST(WireScriptTest, YawOnlyFrameHasNoNewFieldsOnTheWire) {
+// A single shift's frame leaves the script's fields 8-12 at 0 and sends,
+// of the per-eye and target fields, only both eyes' yaw (equal to the eye's,
+// its target at infinity) and the target's yaw: nothing else on the wire.
+TEST(WireScriptTest, YawOnlyFrameSendsOnlyItsYawFields) {
   GazeRequest request;
   request.angle_deg = 40;
   request.display_time_s = 1;
@@ -337,15 +338,19 @@ TEST(WireScriptTest, YawOnlyFrameHasNoNewFieldsOnTheWire) {
   ASSERT_TRUE(plan.ok());
   v1::HeadEyeFrame proto;
   wire::FrameToProto(EvaluateFrame(*plan, 20), &proto);
-  v1::HeadEyeFrame only_old;
-  only_old.set_index(proto.index());
-  only_old.set_time_s(proto.time_s());
-  only_old.set_head_yaw_deg(proto.head_yaw_deg());
-  only_old.set_eye_yaw_deg(proto.eye_yaw_deg());
-  only_old.set_gaze_yaw_deg(proto.gaze_yaw_deg());
-  only_old.set_eye_phase(proto.eye_phase());
-  only_old.set_head_phase(proto.head_phase());
-  EXPECT_EQ(proto.SerializeAsString(), only_old.SerializeAsString());
+  v1::HeadEyeFrame expected;
+  expected.set_index(proto.index());
+  expected.set_time_s(proto.time_s());
+  expected.set_head_yaw_deg(proto.head_yaw_deg());
+  expected.set_eye_yaw_deg(proto.eye_yaw_deg());
+  expected.set_gaze_yaw_deg(proto.gaze_yaw_deg());
+  expected.set_eye_phase(proto.eye_phase());
+  expected.set_head_phase(proto.head_phase());
+  expected.set_left_eye_yaw_deg(proto.eye_yaw_deg());
+  expected.set_right_eye_yaw_deg(proto.eye_yaw_deg());
+  expected.set_target_yaw_deg(40.0);
+  EXPECT_NE(proto.eye_yaw_deg(), 0.0);
+  EXPECT_EQ(proto.SerializeAsString(), expected.SerializeAsString());
 }
 
 GazeScript SampleScript() {

@@ -42,6 +42,14 @@ inline constexpr FrameDouble kFrameDoubles[] = {
     {"eye_pitch_deg", &Frame::eye_pitch_deg},
     {"gaze_pitch_deg", &Frame::gaze_pitch_deg},
     {"eyelid_closure", &Frame::eyelid_closure},
+    {"left_eye_yaw_deg", &Frame::left_eye_yaw_deg},
+    {"right_eye_yaw_deg", &Frame::right_eye_yaw_deg},
+    {"left_eye_pitch_deg", &Frame::left_eye_pitch_deg},
+    {"right_eye_pitch_deg", &Frame::right_eye_pitch_deg},
+    {"target_yaw_deg", &Frame::target_yaw_deg},
+    {"target_pitch_deg", &Frame::target_pitch_deg},
+    {"fixation_distance_m", &Frame::fixation_distance_m},
+    {"upper_lid_deg", &Frame::upper_lid_deg},
 };
 
 // The name of the first field in which a and b differ (doubles by their

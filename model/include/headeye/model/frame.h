@@ -48,6 +48,24 @@ struct Frame {
                                 // eye pitch), 1 closed.
   uint32_t target_index = 0;    // The script target whose shift this frame
                                 // belongs to (0 before the first onset).
+  // Each eye relative to the head, degrees, signed as eye_yaw_deg and
+  // eye_pitch_deg, which are the means of the two. Equal to them for
+  // targets at infinity; vergence is left_eye_yaw_deg - right_eye_yaw_deg
+  // (negative: converged on a near point).
+  double left_eye_yaw_deg = 0.0;
+  double right_eye_yaw_deg = 0.0;
+  double left_eye_pitch_deg = 0.0;
+  double right_eye_pitch_deg = 0.0;
+  // The current target's direction at this frame in the body frame, seen
+  // from the eye midpoint, degrees; 0 before the first onset.
+  double target_yaw_deg = 0.0;
+  double target_pitch_deg = 0.0;
+  // Eye midpoint to the current target, metres; 0 at infinity (an angle
+  // target) and before the first onset.
+  double fixation_distance_m = 0.0;
+  // The upper lids' gaze-following rotation, degrees, + up: 0 unless the
+  // script's life.lids_follow_gaze. eyelid_closure stays the blink.
+  double upper_lid_deg = 0.0;
 };
 
 // The shape of model-spec D4, g(u) = e^(a (u - 1)) * sin(pi u / 2)^b, for u

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,52 @@
 
 namespace headeye {
 
+// A point in the character's body frame, metres from the head's pivot
+// (the point the head turns about): +Y up, +Z the face's direction at
+// rest, +X the character's left (right-handed: a yaw of +d turns +Z toward
+// +X, as yaw_deg).
+struct Vec3 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+};
+
+// One key of a moving target's path.
+struct TargetKey {
+  // Seconds after the target's onset: the first key at 0, then strictly
+  // increasing, at most 3600.
+  double time_s = 0.0;
+  // An angle key (a direction at infinity), as GazeTarget's, degrees.
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;
+  // Set: a point key (yaw_deg and pitch_deg 0). One kind a path.
+  std::optional<Vec3> position = std::nullopt;
+};
+
+// The eyes' geometry that point targets and vergence need.
+struct Rig {
+  // Distance between the eyes' centres, metres: 0 = kDefaultInterocularM,
+  // else [0.04, 0.08].
+  double interocular_m = 0.0;
+  // The point midway between the eyes at rest, from the head's pivot;
+  // unset = kDefaultEyeMidpoint. Each eye sits at +-interocular_m / 2
+  // along X from it (+ the left eye).
+  std::optional<Vec3> eye_midpoint = std::nullopt;
+};
+
+inline constexpr double kDefaultInterocularM = 0.063;
+inline constexpr Vec3 kDefaultEyeMidpoint = {0.0, 0.10, 0.09};
+
+// NATURAL's life between and around shifts; all off is NATURAL alone. Any
+// switch on in another mode is refused, naming `life`.
+struct Life {
+  bool microsaccades = false;        // And drift, during fixations.
+  bool lids_follow_gaze = false;     // upper_lid_deg follows the eyes.
+  bool blink_eye_dip = false;        // The eyes dip during a blink.
+  bool corrective_saccades = false;  // Undershoot, then a correction.
+  bool variability = false;          // Shift-to-shift latency, amplitude.
+};
+
 struct GazeTarget {
   // When the target appears, seconds from the clip's start: finite, >= 0,
   // and strictly greater than the previous target's.
@@ -48,6 +95,12 @@ struct GazeTarget {
   // next target's onset, and for the last target kLastTargetDisplayTimeS.
   // The model clamps it to its rows for the parameters (model-spec D3).
   double display_time_s = 0.0;
+  // Set: the target is this point (yaw_deg and pitch_deg must be 0).
+  std::optional<Vec3> position = std::nullopt;
+  // Non-empty: the target moves along these keys, linearly between them,
+  // and stays at the last (NATURAL only); yaw_deg, pitch_deg and position
+  // must be unset.
+  std::vector<TargetKey> path = {};
 };
 
 // Head and eyes at the script's start, degrees. Head relative to its
@@ -79,6 +132,10 @@ struct GazeScript {
   // The blinks' only source of randomness: the same script and seed give
   // the same blinks, whatever the chunking or starting frame.
   uint64_t seed = 0;
+  Rig rig = {};    // Geometry for point targets and vergence.
+  Life life = {};  // NATURAL only.
+  // Spontaneous blinks a minute with blinks on: 0 = 15, else [1, 60].
+  double blink_rate_per_min = 0.0;
 };
 
 // "targets[k].<field>", the path a target's field errors carry as their
