@@ -52,4 +52,5 @@ if(HEADEYE_BUILD_CLI)
   target_link_libraries(headeye PRIVATE headeye_cli gRPC::gpr absl::flags
     absl::flags_usage absl::flags_reflection)
   install(TARGETS headeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_subdirectory(view)  # view and play: their sources, the page, its install.
 endif()

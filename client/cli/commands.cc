@@ -8,9 +8,11 @@
 #include "client/cli/commands/health_command.h"
 #include "client/cli/commands/models_command.h"
 #include "client/cli/commands/plan_command.h"
+#include "client/cli/commands/play_command.h"
 #include "client/cli/commands/plot_command.h"
 #include "client/cli/commands/script_command.h"
 #include "client/cli/commands/synth_command.h"
+#include "client/cli/commands/view_command.h"
 #ifdef HEADEYE_HAVE_CALIBRATION
 #include "client/cli/calibration_commands.h"
 #endif
@@ -97,6 +99,21 @@ const std::vector<Command>& Commands() {
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &PlotOptionsFrom, &RunPlot);
        }},
+      {"view", "[--listen HOST:PORT] [--assets DIR]",
+       "serve a page that plays scripts in a browser: a 3-D head and eyes,\n"
+       "the curves, a script editor with the examples (docs/viewer.md)",
+       WithBackEnd({"--listen", "--assets"}), &ViewCommand},
+      {"play",
+       "FILE.json|- --vmc HOST:PORT [--speed X] [--mode M] [--blinks]\n"
+       "[--seed N] [--start-frame K]",
+       "play a gaze script in real time as VMC protocol OSC bundles over\n"
+       "UDP: Neck, Head, LeftEye, RightEye, Blink_L, Blink_R",
+       WithBackEnd({"--vmc", "--speed", "--mode", "--start-frame", "--blinks",
+                    "--seed"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &PlayOptionsFrom, &RunPlay);
+       },
+       1},
       {"health",
        "[--target HOST:PORT]",
        "print the server's grpc.health.v1 status; exit 0 only when SERVING",

@@ -245,6 +245,18 @@ ABSL_FLAG(std::optional<std::string>, pixel_resolution_px, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, marker_resolution_m, std::nullopt,
           "simulate-recordings: marker coordinates are rounded to this, "
           "metres, > 0; default 1e-7.");
+ABSL_FLAG(std::optional<std::string>, listen, std::nullopt,
+          "view: the page's address, host:port; default 127.0.0.1:8080 "
+          "(loopback only; port 0 picks a free one).");
+ABSL_FLAG(std::optional<std::string>, assets, std::nullopt,
+          "view: the directory of the page's files (index.html, viewer.js, "
+          "three.js, examples); default share/headeye/view beside the "
+          "installed binary.");
+ABSL_FLAG(std::optional<std::string>, vmc, std::nullopt,
+          "play: where the VMC bundles go, host:port over UDP; default "
+          "127.0.0.1:39539.");
+ABSL_FLAG(std::optional<std::string>, speed, std::nullopt,
+          "play: the playback rate, (0, 100]; default 1 (real time).");
 
 namespace {
 
@@ -289,6 +301,10 @@ const TuningFlag kTuningFlags[] = {
     {"time_resolution_s", &FLAGS_time_resolution_s},
     {"pixel_resolution_px", &FLAGS_pixel_resolution_px},
     {"marker_resolution_m", &FLAGS_marker_resolution_m},
+    {"listen", &FLAGS_listen},
+    {"assets", &FLAGS_assets},
+    {"vmc", &FLAGS_vmc},
+    {"speed", &FLAGS_speed},
 };
 
 // The usage text: the synopsis, the commands from the table, then what
