@@ -7,8 +7,9 @@
 #                           compiler, CMake, abseil, gRPC, protobuf, spdlog,
 #                           tinygltf; no test, image or npm tools
 #   scripts/setup.sh        everything: the above plus the test, benchmark,
-#                           plot, calibration, fuzzing and image tools, and
-#                           the pinned npm tools under tools/
+#                           plot, calibration, fuzzing and image tools,
+#                           chromium for the page's browser tests, and the
+#                           pinned npm tools under tools/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${1:-all}
@@ -53,6 +54,9 @@ test_packages=(
   # The hostile-load suites: nginx as the pod's HTTP/2 front, and the
   # rapid-reset tool's HTTP/2 library.
   nginx-light python3-h2
+  # headeye view's browser tests: Debian's chromium, headless, driven by
+  # puppeteer-core (tools/package.json).
+  chromium
 )
 packages=("${main_packages[@]}")
 [ "$profile" = all ] && packages+=("${test_packages[@]}")

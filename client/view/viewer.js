@@ -65,19 +65,19 @@ renderer.setPixelRatio(1);
 renderer.setSize(canvas.width, canvas.height, false);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xdfe3e8);
-const camera = new THREE.PerspectiveCamera(28, canvas.width / canvas.height, 0.01, 10);
-camera.position.set(0.16, 0.16, 0.62);
-camera.lookAt(0, 0.06, 0.05);
+const camera = new THREE.PerspectiveCamera(36, canvas.width / canvas.height, 0.01, 10);
+camera.position.set(0.22, 0.18, 0.78);
+camera.lookAt(0, 0.05, 0.1);
 scene.add(new THREE.HemisphereLight(0xffffff, 0x667080, 1.6));
 const sun = new THREE.DirectionalLight(0xffffff, 1.8);
 sun.position.set(0.5, 1, 1.2);
 scene.add(sun);
 
-const skin = new THREE.MeshStandardMaterial({ color: 0xd9a98a, roughness: 0.75 });
-const lidSkin = new THREE.MeshStandardMaterial({ color: 0xc98f72, roughness: 0.7, side: THREE.DoubleSide });
+const skin = new THREE.MeshLambertMaterial({ color: 0xd9a98a });
+const lidSkin = new THREE.MeshLambertMaterial({ color: 0xc98f72, side: THREE.DoubleSide });
 
 // The body does not turn: shoulders and neck base show the body frame.
-const shoulders = new THREE.Mesh(new THREE.BoxGeometry(0.34, 0.08, 0.16), new THREE.MeshStandardMaterial({ color: 0x4a5a70 }));
+const shoulders = new THREE.Mesh(new THREE.BoxGeometry(0.34, 0.08, 0.16), new THREE.MeshLambertMaterial({ color: 0x4a5a70 }));
 shoulders.position.set(0, -0.13, -0.01);
 scene.add(shoulders);
 const neck = new THREE.Mesh(new THREE.CylinderGeometry(0.04, 0.045, 0.1, 24), skin);
@@ -95,20 +95,27 @@ const nose = new THREE.Mesh(new THREE.ConeGeometry(0.011, 0.03, 16), skin);
 nose.rotation.x = Math.PI / 2;
 nose.position.set(0, 0.045, 0.092);
 head.add(nose);
-const mouth = new THREE.Mesh(new THREE.BoxGeometry(0.03, 0.004, 0.004), new THREE.MeshStandardMaterial({ color: 0x8a4a45 }));
+const mouth = new THREE.Mesh(new THREE.BoxGeometry(0.03, 0.004, 0.004), new THREE.MeshLambertMaterial({ color: 0x8a4a45 }));
 mouth.position.set(0, 0.012, 0.081);
 head.add(mouth);
+
+for (const side of [1, -1]) {
+  const ear = new THREE.Mesh(new THREE.SphereGeometry(1, 24, 16), skin);
+  ear.scale.set(0.012, 0.028, 0.018);
+  ear.position.set(side * 0.084, 0.06, -0.01);
+  head.add(ear);
+}
 
 function makeEye(x, irisColor) {
   const eye = new THREE.Group();
   eye.rotation.order = 'YXZ';
   eye.position.set(x, EYE_Y, EYE_Z);
   eye.add(new THREE.Mesh(new THREE.SphereGeometry(EYE_RADIUS, 32, 24),
-    new THREE.MeshStandardMaterial({ color: 0xf7f7f2, roughness: 0.3 })));
+    new THREE.MeshLambertMaterial({ color: 0xf7f7f2 })));
   // Iris and pupil: caps of slightly larger spheres around +Z.
   const cap = (radius, angle, color) => {
     const m = new THREE.Mesh(new THREE.SphereGeometry(radius, 32, 8, 0, 2 * Math.PI, 0, angle),
-      new THREE.MeshStandardMaterial({ color, roughness: 0.4 }));
+      new THREE.MeshLambertMaterial({ color }));
     m.rotation.x = Math.PI / 2;
     return m;
   };
@@ -136,8 +143,8 @@ const leftEye = makeEye(EYE_X, 0x3b6ea8);
 const rightEye = makeEye(-EYE_X, 0x3b8a58);
 
 // The current target: a marker in the body frame seen from the eye
-// midpoint, at its distance (or on a 0.45 m sphere for one at infinity).
-const marker = new THREE.Mesh(new THREE.SphereGeometry(0.008, 16, 12), new THREE.MeshStandardMaterial({ color: 0xd03030 }));
+// midpoint, at its distance (or on a 0.2 m sphere for one at infinity, to stay in view).
+const marker = new THREE.Mesh(new THREE.SphereGeometry(0.008, 16, 12), new THREE.MeshLambertMaterial({ color: 0xd03030 }));
 scene.add(marker);
 const eyeMid = new THREE.Vector3(0, EYE_Y, EYE_Z);
 
@@ -282,7 +289,7 @@ function show(t) {
   }
   const hasTarget = c.target_yaw_deg[i] !== 0 || c.target_pitch_deg[i] !== 0 || c.fixation_distance_m[i] > 0;
   marker.visible = hasTarget;
-  const distance = c.fixation_distance_m[i] > 0 ? c.fixation_distance_m[i] : 0.45;
+  const distance = c.fixation_distance_m[i] > 0 ? c.fixation_distance_m[i] : 0.2;
   marker.position.copy(eyeMid).addScaledVector(direction(c.target_yaw_deg[i], c.target_pitch_deg[i]), distance);
   renderer.render(scene, camera);
   $('time').textContent = `${time.toFixed(3)} s  frame ${c.index[i]}`;

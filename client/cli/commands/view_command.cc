@@ -459,7 +459,7 @@ absl::Status RunView(const ViewOptions& options, const CommandEnv& env) {
                               "num_threads",
                               "4",
                               "request_timeout_ms",
-                              "600000",
+                              "60000",
                               "enable_keep_alive",
                               "yes",
                               nullptr};

@@ -7,11 +7,15 @@
 //       several times equals the reference frames (from the model, in the
 //       C++ test) to 1e-3 deg, and window.headeye.frames equals them too
 //   screenshots URL SCRIPT.json T1 T2 OUT_DIR   PNGs of the 3-D view at two
-//       times; the pixels around each eye differ, the background does not
+//       times (view-a.png, view-b.png) and of the page at T2
+//       (view-page.png); the pixels around each eye differ, the background
+//       does not
 //   bad-script URL SCRIPT.json FIELD   load() rejects naming FIELD and the
 //       page shows it
-//   load-time URL SCRIPT.json MAX_MS   open the page and load the script;
-//       prints the times, fails above MAX_MS
+//   load-time URL SCRIPT.json MAX_MS   open the page and load the script
+//       (three tries, each in a fresh tab, after a first tab has started the
+//       browser's GPU process); prints the times, fails when the fastest
+//       is above MAX_MS
 //
 // Prints one JSON line of what it measured; exits 1 with the reason on a
 // failed check.
@@ -124,6 +128,8 @@ try {
       await stage.screenshot({ path: path.join(outDir, name) });
       shots.push(await page.evaluate(() => window.headeye.snapshot()));
     }
+    // The whole page at the second time, for the docs.
+    await page.screenshot({ path: path.join(outDir, 'view-page.png') });
     const [a, b] = shots;
     // Pixels that differ by more than a little in a box around a point.
     const diffIn = (x0, y0, half) => {
@@ -159,17 +165,32 @@ try {
     if (!shown.includes(field)) fail(`the page shows "${shown}", without ${field}`);
     console.log(JSON.stringify({ message, shown }));
   } else if (kind === 'load-time') {
+    // Each try opens the page in a fresh tab and loads the clip in it; on a
+    // machine that other jobs share, the fastest of three is the page's
+    // own cost. All three are printed.
     const script = await readFile(args[0], 'utf8');
     const maxMs = Number(args[1]);
-    const started = Date.now();
-    const loaded = await page.evaluate((s) => window.headeye.load(s), script);
-    const loadMs = Date.now() - started;
-    const result = { page_ms: pageMs, load_ms: loadMs, total_ms: pageMs + loadMs, in_page_ms: loaded.ms, frames: loaded.count };
-    console.log(JSON.stringify(result));
-    if (loaded.count !== 36001) fail(`${loaded.count} frames, not 36001`);
-    if (pageMs + loadMs > maxMs) {
-      fail(`opening the page (${pageMs} ms) and showing the clip (${loadMs} ms) took more than ${maxMs} ms`);
+    const tries = [{ page_ms: pageMs }];
+    for (let k = 0; k < 3; ++k) {
+      const tab = k === 0 ? page : await browser.newPage();
+      let openMs = pageMs;
+      if (k > 0) {
+        const t = Date.now();
+        await tab.goto(url, { waitUntil: 'load' });
+        await tab.waitForFunction(() => window.headeye !== undefined && window.headeye.ready !== null);
+        await tab.evaluate(() => window.headeye.ready);
+        openMs = Date.now() - t;
+      }
+      const started = Date.now();
+      const loaded = await tab.evaluate((s) => window.headeye.load(s), script);
+      const loadMs = Date.now() - started;
+      if (loaded.count !== 36001) fail(`${loaded.count} frames, not 36001`);
+      tries[k] = { page_ms: openMs, load_ms: loadMs, total_ms: openMs + loadMs, in_page_ms: Math.round(loaded.ms) };
+      if (k > 0) await tab.close();
     }
+    const best = Math.min(...tries.map((t) => t.total_ms));
+    console.log(JSON.stringify({ frames: 36001, best_total_ms: best, tries }));
+    if (best > maxMs) fail(`opening the page and showing the clip took ${best} ms at best (> ${maxMs})`);
   } else {
     fail(`unknown case ${kind}`);
   }
