@@ -8,6 +8,9 @@
 // The reference frames come from the model in this process, so the page is
 // checked against the model, not against itself.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -161,6 +164,128 @@ class ViewProcess {
   std::string url_;
 };
 
+// One HTTP/1.1 exchange with 127.0.0.1:port ("Connection: close"): the
+// status line's code and the body.
+struct HttpReply {
+  int status = 0;
+  std::string body;
+};
+HttpReply Http(int port, const std::string& method, const std::string& path,
+               const std::string& body = "",
+               const std::string& host = "127.0.0.1") {
+  HttpReply reply;
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) !=
+      0) {
+    close(fd);
+    ADD_FAILURE() << "cannot connect to port " << port;
+    return reply;
+  }
+  const std::string request =
+      method + " " + path + " HTTP/1.1\r\nHost: " + host + ":" +
+      std::to_string(port) + "\r\nConnection: close\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
+  (void)send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  std::string text;
+  char buffer[65536];
+  for (ssize_t n; (n = recv(fd, buffer, sizeof(buffer), 0)) > 0;) {
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  close(fd);
+  if (text.rfind("HTTP/1.1 ", 0) == 0) reply.status = std::atoi(&text[9]);
+  const size_t split = text.find("\r\n\r\n");
+  if (split != std::string::npos) reply.body = text.substr(split + 4);
+  return reply;
+}
+
+int PortOf(const std::string& url) {
+  return std::atoi(url.substr(url.rfind(':') + 1).c_str());
+}
+
+TEST(ViewCommandTest, RefusesAnAssetsDirWithoutThePage) {
+  TempDir dir;
+  const SubprocessResult result = headeye::testing::RunHeadeye(
+      {"view", "--local", "--listen=127.0.0.1:0", "--assets=" + dir.path()});
+  EXPECT_EQ(result.exit_code, 2) << result.Describe();
+  EXPECT_NE(
+      result.stderr_text.find("--assets: " + dir.path() + " has no index.html"),
+      std::string::npos)
+      << result.stderr_text;
+}
+
+TEST(ViewCommandTest, RefusesAnAddressItCannotListenOn) {
+  const SubprocessResult result = headeye::testing::RunHeadeye(
+      {"view", "--local", "--listen=192.0.2.1:8080"});
+  EXPECT_EQ(result.exit_code, 1) << result.Describe();
+  EXPECT_NE(result.stderr_text.find("--listen: cannot listen on 192.0.2.1"),
+            std::string::npos)
+      << result.stderr_text;
+}
+
+// The tool's HTTP side without a browser: what it refuses, and the
+// answers the page builds on.
+TEST(ViewHttpTest, RefusesWhatThePageNeverAsks) {
+  ViewProcess view;
+  ASSERT_TRUE(view.Start({"--local"}));
+  const int port = PortOf(view.url());
+  EXPECT_EQ(Http(port, "GET", "/api/script").status, 405);
+  EXPECT_EQ(Http(port, "POST", "/api/models").status, 405);
+  EXPECT_EQ(Http(port, "GET", "/nothing.js").status, 404);
+  EXPECT_EQ(Http(port, "GET", "/../../etc/passwd").status, 404);
+  EXPECT_EQ(Http(port, "GET", "/examples/../../etc/passwd").status, 404);
+  EXPECT_EQ(Http(port, "GET", "/.hidden").status, 404);
+  // A name other than a loopback one (a DNS name rebound to 127.0.0.1).
+  EXPECT_EQ(Http(port, "GET", "/", "", "attacker.example").status, 403);
+  const HttpReply bad = Http(
+      port, "POST", "/api/script?mode=sideways",
+      "{\"fps\": 60, \"targets\": [{\"yawDeg\": 10, \"displayTimeS\": 1}]}");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(bad.body.find("--mode"), std::string::npos) << bad.body;
+  const HttpReply trailing =
+      Http(port, "POST", "/api/script", "{\"fps\": 60,}");
+  EXPECT_EQ(trailing.status, 400);
+  EXPECT_NE(trailing.body.find("\"error\":\"script: "), std::string::npos)
+      << trailing.body;
+  view.Stop();
+}
+
+TEST(ViewHttpTest, ServesThePageExamplesModelsAndFrames) {
+  ViewProcess view;
+  ASSERT_TRUE(view.Start({"--local"}));
+  const int port = PortOf(view.url());
+  const HttpReply page = Http(port, "GET", "/");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_NE(page.body.find("viewer.js"), std::string::npos);
+  EXPECT_EQ(Http(port, "GET", "/three.module.js").status, 200);
+  const HttpReply examples = Http(port, "GET", "/api/examples");
+  EXPECT_EQ(examples.status, 200);
+  EXPECT_NE(examples.body.find("\"name\":\"npc-look-around.json\""),
+            std::string::npos);
+  const HttpReply models = Http(port, "GET", "/api/models");
+  EXPECT_EQ(models.body,
+            "{\"local\":true,\"models\":[{\"name\":\"paper\",\"sha256\":"
+            "\"\",\"description\":\"the built-in tables, in process\"}]}");
+  // The frames: the format's header, then 20 columns of N doubles.
+  const HttpReply frames =
+      Http(port, "POST", "/api/script", ReadFile(kExample));
+  ASSERT_EQ(frames.status, 200);
+  ASSERT_GT(frames.body.size(), 8u);
+  EXPECT_EQ(frames.body.substr(0, 4), "HEF1");
+  uint32_t header = 0;
+  for (int i = 3; i >= 0; --i) {
+    header = (header << 8) | static_cast<unsigned char>(frames.body[4 + i]);
+  }
+  EXPECT_EQ(header % 8, 0u);
+  const std::string json = frames.body.substr(8, header);
+  EXPECT_NE(json.find("\"count\":247,\"fps\":60,"), std::string::npos) << json;
+  EXPECT_EQ(frames.body.size(), 8 + header + 20 * 247 * 8);
+  view.Stop();
+}
+
 class ViewBrowserTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -255,26 +380,6 @@ TEST_F(ViewBrowserTest, TenMinuteClipLoadsWithinTwoSeconds) {
   std::cout << Browser(
       {"load-time", view.url(), dir_.File("long.json"), "2000"});
   view.Stop();
-}
-
-TEST(ViewCommandTest, RefusesAnAssetsDirWithoutThePage) {
-  TempDir dir;
-  const SubprocessResult result = headeye::testing::RunHeadeye(
-      {"view", "--local", "--listen=127.0.0.1:0", "--assets=" + dir.path()});
-  EXPECT_EQ(result.exit_code, 2) << result.Describe();
-  EXPECT_NE(
-      result.stderr_text.find("--assets: " + dir.path() + " has no index.html"),
-      std::string::npos)
-      << result.stderr_text;
-}
-
-TEST(ViewCommandTest, RefusesAnAddressItCannotListenOn) {
-  const SubprocessResult result = headeye::testing::RunHeadeye(
-      {"view", "--local", "--listen=192.0.2.1:8080"});
-  EXPECT_EQ(result.exit_code, 1) << result.Describe();
-  EXPECT_NE(result.stderr_text.find("--listen: cannot listen on 192.0.2.1"),
-            std::string::npos)
-      << result.stderr_text;
 }
 
 }  // namespace

@@ -248,7 +248,9 @@ std::vector<Frame> ModelFrames(const std::string& script) {
   return frames;
 }
 
-TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTime) {
+// Plays the example with blinks through `headeye play BACKEND...` to a
+// loopback UDP receiver and checks every bundle against the model.
+void PlayAndCheck(const std::vector<std::string>& backend) {
   std::string script = ReadFile(kExample);
   script.insert(script.find('{') + 1, "\n  \"blinks\": true, \"seed\": 7,");
   TempDir dir;
@@ -271,9 +273,11 @@ TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTime) {
 
   constexpr double kSpeed = 2;
   Subprocess play;
-  ASSERT_TRUE(play.Start({kCliPath, "play", dir.File("script.json"), "--local",
-                          "--vmc=127.0.0.1:" + std::to_string(port),
-                          "--speed=" + std::to_string(kSpeed)}));
+  std::vector<std::string> argv = {kCliPath, "play", dir.File("script.json"),
+                                   "--vmc=127.0.0.1:" + std::to_string(port),
+                                   "--speed=" + std::to_string(kSpeed)};
+  argv.insert(argv.end(), backend.begin(), backend.end());
+  ASSERT_TRUE(play.Start(argv));
   std::vector<std::string> datagrams;
   std::vector<std::chrono::steady_clock::time_point> arrivals;
   const auto deadline =
@@ -332,6 +336,16 @@ TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTime) {
                             .count();
   EXPECT_NEAR(half_s, (frames.size() / 2) / (fps * kSpeed),
               0.05 + 0.02 * want_s);
+}
+
+TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTimeLocal) {
+  PlayAndCheck({"--local"});
+}
+
+TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTimeFromAServer) {
+  headeye::testing::ServerProcess server;
+  ASSERT_TRUE(server.Start());
+  PlayAndCheck({"--target=" + server.target()});
 }
 
 TEST(VmcPlayTest, RefusesABadDestinationAndSpeed) {

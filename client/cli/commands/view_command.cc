@@ -145,7 +145,12 @@ void OnOwnStack(Work work) {
 class ViewServer {
  public:
   ViewServer(ViewOptions options, CommandEnv env)
-      : options_(std::move(options)), env_(std::move(env)) {}
+      : options_(std::move(options)), env_(std::move(env)) {
+    const std::string host =
+        options_.listen.substr(0, options_.listen.rfind(':'));
+    loopback_ = host == "localhost" || host == "[::1]" ||
+                absl::StartsWith(host, "127.");
+  }
 
   static int Handle(mg_connection* conn, void* self) {
     return static_cast<ViewServer*>(self)->Route(conn);
@@ -156,6 +161,11 @@ class ViewServer {
     const mg_request_info* request = mg_get_request_info(conn);
     const std::string method = request->request_method;
     const std::string uri = request->local_uri;
+    if (!HostAllowed(mg_get_header(conn, "Host"))) {
+      Send(conn, 403, "Forbidden", "text/plain",
+           "headeye view answers only requests for its loopback address\n");
+      return 403;
+    }
     if (uri == "/api/script") {
       if (method != "POST") return NotAllowed(conn, "POST");
       return Script(conn, request);
@@ -169,6 +179,23 @@ class ViewServer {
     }
     Send(conn, 404, "Not Found", "text/plain", "not found\n");
     return 404;
+  }
+
+  // On a loopback address, only requests naming a loopback host: a web
+  // page elsewhere cannot reach the tool through a DNS name rebound to
+  // 127.0.0.1 (its requests carry that name). On another address
+  // (--listen 0.0.0.0:PORT) the user chose to serve the network.
+  bool HostAllowed(const char* host) const {
+    if (!loopback_) return true;
+    if (host == nullptr) return false;
+    std::string name = host;
+    if (!name.empty() && name.front() == '[') {
+      name = name.substr(0, name.find(']') + 1);
+    } else {
+      name = name.substr(0, name.rfind(':'));
+    }
+    return name == "127.0.0.1" || name == "localhost" || name == "[::1]" ||
+           absl::StartsWith(name, "127.");
   }
 
   int NotAllowed(mg_connection* conn, const char* allow) {
@@ -324,6 +351,7 @@ class ViewServer {
 
   const ViewOptions options_;
   const CommandEnv env_;
+  bool loopback_ = true;
 };
 
 }  // namespace
