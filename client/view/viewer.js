@@ -123,7 +123,7 @@ function makeEye(x, irisColor) {
   eye.add(cap(EYE_RADIUS * 1.02, 0.2, 0x111111));
   // The gaze ray, to see where each eye points (and the eyes converge).
   const ray = new THREE.Line(
-    new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, EYE_RADIUS), new THREE.Vector3(0, 0, 0.6)]),
+    new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(0, 0, EYE_RADIUS), new THREE.Vector3(0, 0, 0.3)]),
     new THREE.LineBasicMaterial({ color: irisColor, transparent: true, opacity: 0.6 }));
   eye.add(ray);
   head.add(eye);

@@ -89,6 +89,8 @@ absl::StatusOr<PlayOptions> PlayOptionsFrom(const CliOptions& options,
   play.path = options.script_path;
   play.overrides = *overrides;
   play.model = model;
+  // The other commands' tuning flags are theirs to refuse; like the
+  // other clip commands, play takes only its own.
   for (const auto& [flag, text] : options.tuning) {
     if (flag == "vmc") {
       play.vmc = text;

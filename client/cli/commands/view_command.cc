@@ -67,8 +67,7 @@ std::string JsonString(absl::string_view text) {
   return out;
 }
 
-// Doubles in shortest round-trip form ("%.17g" trimmed is enough here: the
-// header carries only fps).
+// fps in the header: 17 significant digits give the double back exactly.
 std::string JsonNumber(double value) { return absl::StrFormat("%.17g", value); }
 
 bool ReadWholeFile(const std::string& path, std::string* out) {
@@ -206,13 +205,36 @@ class ViewServer {
     return 405;
   }
 
+  // A file of the assets with an ETag (size and modification time), so a
+  // browser revalidates instead of fetching again and keeps its compiled
+  // code of three.js between page loads (2 MB of JavaScript).
   int File(mg_connection* conn, const std::string& name) {
+    const std::string path = absl::StrCat(options_.assets, "/", name);
+    struct stat info;
     std::string body;
-    if (!ReadWholeFile(absl::StrCat(options_.assets, "/", name), &body)) {
+    if (stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode) ||
+        !ReadWholeFile(path, &body)) {
       Send(conn, 404, "Not Found", "text/plain", "not found\n");
       return 404;
     }
-    Send(conn, 200, "OK", MimeType(name), body);
+    const std::string etag =
+        absl::StrFormat("\"%x-%x.%x\"", static_cast<uint64_t>(info.st_size),
+                        static_cast<uint64_t>(info.st_mtim.tv_sec),
+                        static_cast<uint64_t>(info.st_mtim.tv_nsec));
+    const char* match = mg_get_header(conn, "If-None-Match");
+    if (match != nullptr && etag == match) {
+      mg_printf(conn,
+                "HTTP/1.1 304 Not Modified\r\nETag: %s\r\n"
+                "Cache-Control: no-cache\r\nContent-Length: 0\r\n\r\n",
+                etag.c_str());
+      return 304;
+    }
+    mg_printf(conn,
+              "HTTP/1.1 200 OK\r\nContent-Type: %s\r\nContent-Length: %zu\r\n"
+              "ETag: %s\r\nCache-Control: no-cache\r\n"
+              "X-Content-Type-Options: nosniff\r\n\r\n",
+              MimeType(name), body.size(), etag.c_str());
+    mg_write(conn, body.data(), body.size());
     return 200;
   }
 
@@ -359,6 +381,8 @@ class ViewServer {
 absl::StatusOr<ViewOptions> ViewOptionsFrom(const CliOptions& options) {
   ViewOptions view;
   view.cli = options;
+  // The other commands' tuning flags are theirs to refuse; like the
+  // other clip commands, view takes only its own.
   for (const auto& [flag, text] : options.tuning) {
     if (flag == "listen") {
       view.listen = text;

@@ -51,7 +51,7 @@ std::string DefaultViewAssetsDir();
 //   spaces to a multiple of 8, then for each header field F, count float64
 //   LE values (frame order). The header is
 //   {"count": N, "fps": F, "first_frame": K, "fields": [names...],
-//    "eye_phases": [...], "head_phases": [...], "channels": {...}}
+//    "eye_phases": [...], "head_phases": [...]}
 // with HeadEyeFrame's field names; phases are indices into the name lists
 // (the model's enum order), integers exactly representable as doubles.
 std::string EncodeFrames(const std::vector<Frame>& frames,

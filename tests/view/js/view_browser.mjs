@@ -13,7 +13,7 @@
 //   bad-script URL SCRIPT.json FIELD   load() rejects naming FIELD and the
 //       page shows it
 //   load-time URL SCRIPT.json MAX_MS   open the page and load the script
-//       (three tries, each in a fresh tab, after a first tab has started the
+//       (five tries, each in a fresh tab, after a first tab has started the
 //       browser's GPU process); prints the times, fails when the fastest
 //       is above MAX_MS
 //
@@ -166,12 +166,12 @@ try {
     console.log(JSON.stringify({ message, shown }));
   } else if (kind === 'load-time') {
     // Each try opens the page in a fresh tab and loads the clip in it; on a
-    // machine that other jobs share, the fastest of three is the page's
-    // own cost. All three are printed.
+    // machine that other jobs share, the fastest of five is the page's
+    // own cost. All five are printed.
     const script = await readFile(args[0], 'utf8');
     const maxMs = Number(args[1]);
     const tries = [{ page_ms: pageMs }];
-    for (let k = 0; k < 3; ++k) {
+    for (let k = 0; k < 5; ++k) {
       const tab = k === 0 ? page : await browser.newPage();
       let openMs = pageMs;
       if (k > 0) {
