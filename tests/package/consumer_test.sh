@@ -44,9 +44,23 @@ for f in include/headeye/model/clip.h include/headeye/client/client.h \
          share/headeye/python/headeye/v1/headeye_pb2.py \
          share/headeye/python/headeye/v1/headeye_pb2_grpc.py \
          include/headeye/c/headeye.h share/headeye/csharp/Headeye.cs \
+         share/headeye/view/index.html share/headeye/view/viewer.js \
+         share/headeye/view/three.module.js share/headeye/view/three.core.js \
          bin/headeye bin/headeye-server; do
   [ -e "$work/prefix/$f" ] || { echo "consumer_test: not installed: $f"; exit 1; }
 done
+step "the installed headeye view finds its page in share/headeye/view"
+"$work/prefix/bin/headeye" view --local --listen 127.0.0.1:0 2>"$work/view.err" &
+view=$!
+for _ in $(seq 200); do
+  grep -q "serving http" "$work/view.err" && break
+  kill -0 "$view" 2>/dev/null || break
+  sleep 0.05
+done
+kill -INT "$view" 2>/dev/null
+wait "$view" || true
+grep -q "serving http" "$work/view.err" ||
+  { echo "consumer_test: the installed headeye view did not start:"; cat "$work/view.err"; exit 1; }
 # Nothing of the source or build tree may leak into the installed package.
 source_tree=$(cd "$consumers/../.." && pwd)
 if grep -rqE "$source_tree|$build_dir" "$work/prefix/lib/cmake/headeye"; then
