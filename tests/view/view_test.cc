@@ -378,7 +378,9 @@ TEST_F(ViewBrowserTest, TenMinuteClipLoadsWithinTwoSeconds) {
   ViewProcess view;
   ASSERT_TRUE(view.Start({"--local"}));
   std::cout << Browser(
-      {"load-time", view.url(), dir_.File("long.json"), "2000"});
+      {"load-time", view.url(), dir_.File("long.json"),
+       // The sanitizer builds' binaries are slower by this factor.
+       std::to_string(2000 * headeye::testing::TestTimeScale())});
   view.Stop();
 }
 
