@@ -293,7 +293,7 @@ function show(t) {
   marker.position.copy(eyeMid).addScaledVector(direction(c.target_yaw_deg[i], c.target_pitch_deg[i]), distance);
   renderer.render(scene, camera);
   $('time').textContent = `${time.toFixed(3)} s  frame ${c.index[i]}`;
-  $('scrub').value = String(Math.round(1000 * (t1 > t0 ? (time - t0) / (t1 - t0) : 0)));
+  $('scrub').value = String(i);
   drawTimeMark(time);
 }
 
@@ -331,8 +331,7 @@ $('play').addEventListener('click', () => {
 $('scrub').addEventListener('input', () => {
   if (!clip) return;
   setPlaying(false);
-  const t0 = clip.columns.time_s[0], t1 = clip.columns.time_s[clip.count - 1];
-  show(t0 + (t1 - t0) * Number($('scrub').value) / 1000);
+  show(clip.columns.time_s[Number($('scrub').value)]);
 });
 $('rays').addEventListener('change', () => show(time));
 
@@ -372,6 +371,8 @@ async function load(script) {
   showError(null);
   setPlaying(false);
   clip = decoded;
+  // The scrub bar steps through the frames.
+  $('scrub').max = String(clip.count - 1);
   drawCurves();
   show(clip.columns.time_s[0]);
   const ms = performance.now() - started;

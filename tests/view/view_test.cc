@@ -358,6 +358,14 @@ TEST_F(ViewBrowserTest, ScreenshotsDifferWhereTheEyesMoved) {
   EXPECT_FALSE(ReadFile(out + "/view-b.png").empty());
 }
 
+TEST_F(ViewBrowserTest, ScrubPlayPauseSpeedAndLoop) {
+  ASSERT_TRUE(WriteFile(dir_.File("script.json"), ExampleWithBlinks()));
+  ViewProcess view;
+  ASSERT_TRUE(view.Start({"--local"}));
+  std::cout << Browser({"controls", view.url(), dir_.File("script.json")});
+  view.Stop();
+}
+
 TEST_F(ViewBrowserTest, BadScriptShowsItsFieldPath) {
   ASSERT_TRUE(
       WriteFile(dir_.File("bad.json"),

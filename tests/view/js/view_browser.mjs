@@ -10,6 +10,7 @@
 //       times (view-a.png, view-b.png) and of the page at T2
 //       (view-page.png); the pixels around each eye differ, the background
 //       does not
+//   controls URL SCRIPT.json   scrub, play and pause at two speeds, loop
 //   bad-script URL SCRIPT.json FIELD   load() rejects naming FIELD and the
 //       page shows it
 //   load-time URL SCRIPT.json MAX_MS   open the page and load the script
@@ -154,6 +155,53 @@ try {
     result.corners = diffIn(15, 15, 15) + diffIn(a.width - 15, 15, 15);
     if (result.corners !== 0) fail(`${result.corners} background pixels changed`);
     console.log(JSON.stringify(result));
+  } else if (kind === 'controls') {
+    // The scrub bar shows the frame it points at; play advances the time
+    // at the chosen speed and pause stops it; the end loops to the start.
+    const script = await readFile(args[0], 'utf8');
+    const loaded = await page.evaluate((s) => window.headeye.load(s), script);
+    const k = Math.floor(loaded.count / 3);
+    const scrubbed = await page.evaluate((k) => {
+      const scrub = document.getElementById('scrub');
+      scrub.value = String(k);
+      scrub.dispatchEvent(new Event('input'));
+      return { pose: window.headeye.pose(), frame: window.headeye.frames[k] };
+    }, k);
+    if (Math.abs(scrubbed.pose.time - scrubbed.frame.time_s) > 1e-9 ||
+        Math.abs(scrubbed.pose.head.yaw - scrubbed.frame.head_yaw_deg) > 1e-3) {
+      fail(`scrubbing to frame ${k} shows t=${scrubbed.pose.time}, head yaw ${scrubbed.pose.head.yaw}`);
+    }
+    const advance = async (speed, ms) => {
+      await page.select('#speed', speed);
+      // From the start, so that the run does not reach the end and loop.
+      const before = await page.evaluate(() => window.headeye.pose(window.headeye.frames[0].time_s).time);
+      await page.click('#play');
+      await new Promise((r) => setTimeout(r, ms));
+      await page.click('#play');  // pause
+      const after = await page.evaluate(() => window.headeye.pose().time);
+      await new Promise((r) => setTimeout(r, 200));
+      const still = await page.evaluate(() => window.headeye.pose().time);
+      if (still !== after) fail(`paused at ${after} s, the time went on to ${still} s`);
+      return after - before;
+    };
+    const normal = await advance('1', 600);
+    const fast = await advance('4', 500);
+    // Wall-clock pauses are approximate; the rates must still show.
+    if (!(normal > 0.2 && normal < 1.2)) fail(`0.6 s of play at 1x advanced ${normal} s`);
+    if (!(fast > 2 * normal * 5 / 6)) fail(`0.5 s at 4x advanced ${fast} s against ${normal} s in 0.6 s at 1x`);
+    // Loop: from the last frame, play wraps to the start.
+    const end = await page.evaluate(() => {
+      const f = window.headeye.frames;
+      window.headeye.seek(f[f.length - 1].time_s - 0.05);
+      return f[f.length - 1].time_s;
+    });
+    await page.select('#speed', '1');
+    await page.click('#play');
+    await new Promise((r) => setTimeout(r, 500));
+    await page.click('#play');
+    const wrapped = await page.evaluate(() => window.headeye.pose().time);
+    if (!(wrapped < end - 0.1)) fail(`looping from the end, the time is ${wrapped} s (end ${end} s)`);
+    console.log(JSON.stringify({ k, normal, fast, wrapped }));
   } else if (kind === 'bad-script') {
     const script = await readFile(args[0], 'utf8');
     const field = args[1];
