@@ -14,6 +14,7 @@ add_library(headeye_model
   plan.cc
   request.cc
   script.cc
+  space.cc
   tables.cc
 )
 add_library(headeye::model ALIAS headeye_model)

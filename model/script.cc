@@ -21,6 +21,7 @@
 #include "model/internal/profiles.h"
 #include "model/internal/script_plan.h"
 #include "model/internal/sorted_lookup.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 namespace {
@@ -120,7 +121,23 @@ absl::Status ValidateFields(const GazeScript& script,
     return s;
   }
   if (absl::Status s = ValidateSynthesisMode(script.mode); !s.ok()) return s;
-  return CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
+  if (absl::Status s =
+          CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
+      !s.ok()) {
+    return s;
+  }
+  // Targets in space (model/internal/space.h), after the rig they need.
+  if (absl::Status s = internal::ValidateRig(script.rig); !s.ok()) return s;
+  const internal::RigGeometry rig = internal::RigGeometryOf(script.rig);
+  size_t path_keys = 0;
+  for (size_t k = 0; k < k_count; ++k) {
+    if (absl::Status s =
+            internal::ValidateTargetInSpace(script, k, rig, &path_keys);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
 }
 
 // Where a part is at local time t and P(t) there (model-spec sections 4 and
@@ -582,10 +599,10 @@ GazePose PoseOf(const Frame& f) {
 // target, only for tables whose durations make the shift longer than any
 // frame count (MakeGazePlan's error).
 absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
+                                    const GazeTarget& target,
                                     const GazePose& pose, const Motion& motion,
                                     const OculomotorRange& range,
                                     const ModelTables& tables) {
-  const GazeTarget& target = script.targets[k];
   const bool last = k + 1 == script.targets.size();
   ShiftPlan s;
   s.onset_s = target.onset_s;
@@ -705,6 +722,14 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
+    if (plan.space.enabled) {
+      internal::ApplySpace(plan.space, plan.space.shifts[cursor->shift],
+                           t - s.onset_s, s.eye_saccade.end_s, f);
+      if (lids) {
+        f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
+      }
+      return;
+    }
   }
   // Targets at infinity: both eyes turn alike.
   f->left_eye_yaw_deg = f->eye_yaw_deg;
@@ -714,6 +739,33 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
   if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
   }
+}
+
+// Plans the per-eye corrections of shift k, just planned (space.h).
+void PlanSpace(SynthesisMode mode, const OculomotorRange& range, size_t k,
+               internal::ScriptPlanData* plan) {
+  const ShiftPlan& s = plan->shifts[k];
+  const auto head_of = [&](const ShiftPlan& shift, double t) {
+    Frame f;
+    EvaluateShift(shift, mode, range, t - shift.onset_s, &f);
+    return internal::HeadPose{f.head_yaw_deg, f.head_pitch_deg};
+  };
+  internal::SpaceShiftInput in;
+  in.target = &plan->script.targets[k];
+  in.planned = {s.target.yaw_deg, s.target.pitch_deg};
+  in.onset_s = s.onset_s;
+  in.amplitude_deg = s.amplitude_deg;
+  in.saccade_start_s = s.eye_saccade.start_s;
+  in.saccade_end_s = s.eye_saccade.end_s;
+  in.head_stop_s = mode == SynthesisMode::kNatural ? s.natural.head_motion_end_s
+                                                   : s.head_movement.end_s;
+  in.conjugate = mode != SynthesisMode::kPaper;
+  const ShiftPlan* previous = k > 0 ? &plan->shifts[k - 1] : nullptr;
+  plan->space.shifts.push_back(internal::PlanSpaceShift(
+      plan->space, in, k > 0 ? &plan->space.shifts[k - 1] : nullptr,
+      previous != nullptr ? previous->onset_s : 0.0,
+      [&](double t) { return head_of(s, t); },
+      [&](double t) { return head_of(*previous, t); }));
 }
 
 }  // namespace
@@ -756,6 +808,11 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   // Behaviour-spec 2.3/2.4: shift k starts from the pose shift k - 1 has at
   // onset_k, evaluated once here.
   // NATURAL carries the motion too (velocities, the soft limit's width).
+  plan.space.rig = internal::RigGeometryOf(script.rig);
+  plan.space.enabled =
+      std::any_of(script.targets.begin(), script.targets.end(),
+                  [](const GazeTarget& t) { return t.position.has_value(); });
+  if (plan.space.enabled) plan.space.shifts.reserve(k_count);
   GazePose pose = script.start;
   Motion motion = RestMotion(pose);
   const bool natural = script.mode == SynthesisMode::kNatural;
@@ -769,10 +826,22 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
       pose = PoseOf(f);
       if (natural) motion = NaturalMotionAt(previous, tau);
     }
+    // A point's shift aims at its direction from the eye midpoint at this
+    // pose (behaviour-spec 4.1).
+    GazeTarget target = script.targets[k];
+    if (target.position.has_value()) {
+      const internal::Direction d = internal::DirectionFrom(
+          internal::EyeMidpointAt(plan.space.rig, pose.head_yaw_deg,
+                                  pose.head_pitch_deg),
+          *target.position);
+      target.yaw_deg = d.yaw_deg;
+      target.pitch_deg = d.pitch_deg;
+    }
     absl::StatusOr<ShiftPlan> shift =
-        PlanShift(script, k, pose, motion, range, tables);
+        PlanShift(script, k, target, pose, motion, range, tables);
     if (!shift.ok()) return shift.status();
     plan.shifts.push_back(*std::move(shift));
+    if (plan.space.enabled) PlanSpace(script.mode, range, k, &plan);
     plan.onsets_s.push_back(script.targets[k].onset_s);
     implied_end = std::max(implied_end, plan.shifts.back().end_s);
   }

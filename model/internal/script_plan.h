@@ -25,6 +25,7 @@
 #include "model/internal/blinks.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 
@@ -156,6 +157,8 @@ struct ScriptPlanData {
   std::vector<double> onsets_s;   // targets[k].onset_s, for the search.
   std::vector<ShiftPlan> shifts;  // One per target, in onset order.
   BlinkPlan blinks;
+  // Point targets' per-eye corrections (disabled without points).
+  internal::SpacePlan space;
   // Behaviour-spec 2.6: t_end (end_time_s, or the latest shift end when it
   // is 0), seconds, and N = ceil(t_end * fps - 1e-9) + 1 <= kMaxScriptFrames.
   double end_time_s = 0.0;

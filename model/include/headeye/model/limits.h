@@ -46,6 +46,24 @@ inline constexpr double kLastTargetDisplayTimeS = 2.0;
 // GazeScript.frames_per_chunk, a transport setting: 0 (the server's choice)
 // or 1 .. kMaxFramesPerChunk.
 inline constexpr uint32_t kMaxFramesPerChunk = 4096;
+// Point targets and paths: a point nearer than this to the eye midpoint at
+// rest is refused (metres); a path holds at most kMaxPathKeys keys, a script
+// at most kMaxScriptPathKeys over all its targets; a key's time_s is at most
+// kMaxPathTimeS seconds after the target's onset.
+inline constexpr double kMinPointDistanceM = 0.15;
+inline constexpr size_t kMaxPathKeys = 10000;
+inline constexpr size_t kMaxScriptPathKeys = 100000;
+inline constexpr double kMaxPathTimeS = 3600.0;
+// A point's coordinates, metres: finite and at most this far from the pivot
+// along each axis (a kilometre is infinity for the eyes already).
+inline constexpr double kMaxPointCoordinateM = 1.0e6;
+// The rig: interocular distance 0 (kDefaultInterocularM, script.h) or in
+// [kMinInterocularM, kMaxInterocularM] metres (human adults span about
+// 0.05-0.075 m: Dodgson 2004); the eye midpoint within kMaxEyeMidpointM of
+// the pivot along each axis (a human's is about 0.1 m from it).
+inline constexpr double kMinInterocularM = 0.04;
+inline constexpr double kMaxInterocularM = 0.08;
+inline constexpr double kMaxEyeMidpointM = 0.5;
 // The eye's range is an ellipse: horizontal semi-axis the tables'
 // oculomotor_range_deg (OMR, 50 degrees for the paper's), vertical this
 // fraction of it (40 degrees). Human horizontal range is about +-55 degrees
@@ -74,6 +92,13 @@ inline constexpr char kStartEyeYawField[] = "start.eye_yaw_deg";
 inline constexpr char kStartEyePitchField[] = "start.eye_pitch_deg";
 inline constexpr char kEndTimeField[] = "end_time_s";
 inline constexpr char kFramesPerChunkField[] = "frames_per_chunk";
+inline constexpr char kPositionField[] = "position";
+inline constexpr char kPathField[] = "path";
+inline constexpr char kTimeField[] = "time_s";
+inline constexpr char kRigInterocularField[] = "rig.interocular_m";
+inline constexpr char kRigEyeMidpointXField[] = "rig.eye_midpoint.x_m";
+inline constexpr char kRigEyeMidpointYField[] = "rig.eye_midpoint.y_m";
+inline constexpr char kRigEyeMidpointZField[] = "rig.eye_midpoint.z_m";
 
 // --- The tables --------------------------------------------------------------
 
@@ -200,6 +225,27 @@ inline constexpr FieldLimit kGazeScriptLimits[] = {
      .max = kMaxDisplayTimeS,
      .max_inclusive = true,
      .note = "0 = until the next onset"},
+    {.wire_name = "targets[k].position.x_m",
+     .kind = FieldKind::kReal,
+     .unit = "metres",
+     .min = -kMaxPointCoordinateM,
+     .min_inclusive = true,
+     .max = kMaxPointCoordinateM,
+     .max_inclusive = true},
+    {.wire_name = "targets[k].path",
+     .kind = FieldKind::kCount,
+     .unit = "keys",
+     .min = 0,
+     .min_inclusive = true,
+     .max = static_cast<double>(kMaxPathKeys),
+     .max_inclusive = true},
+    {.wire_name = "targets[k].path[j].time_s",
+     .kind = FieldKind::kReal,
+     .unit = "seconds",
+     .min = 0.0,
+     .min_inclusive = true,
+     .max = kMaxPathTimeS,
+     .max_inclusive = true},
     {.wire_name = kStartHeadYawField,
      .kind = FieldKind::kReal,
      .unit = "degrees",
@@ -255,6 +301,21 @@ inline constexpr FieldLimit kGazeScriptLimits[] = {
      .max = kMaxScriptEndTimeS,
      .max_inclusive = true,
      .zero_means = "the end the targets imply"},
+    {.wire_name = kRigInterocularField,
+     .kind = FieldKind::kReal,
+     .unit = "metres",
+     .min = kMinInterocularM,
+     .min_inclusive = true,
+     .max = kMaxInterocularM,
+     .max_inclusive = true,
+     .zero_means = "0.063"},
+    {.wire_name = kRigEyeMidpointXField,
+     .kind = FieldKind::kReal,
+     .unit = "metres",
+     .min = -kMaxEyeMidpointM,
+     .min_inclusive = true,
+     .max = kMaxEyeMidpointM,
+     .max_inclusive = true},
     {.wire_name = kFramesPerChunkField,
      .kind = FieldKind::kInteger,
      .unit = "",
