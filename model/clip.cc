@@ -36,12 +36,15 @@ struct ClipImpl {
 namespace {
 
 // The single shift a script is, when it is one: one target at onset 0,
-// horizontal, from rest, without blinks and without an end of its own.
+// horizontal, at an angle, from rest, without blinks and without an end of
+// its own.
 std::optional<GazeRequest> AsSingleShift(const GazeScript& script) {
   if (script.targets.size() != 1 || script.blinks || script.end_time_s != 0.0)
     return std::nullopt;
   const GazeTarget& t = script.targets[0];
   const GazePose& p = script.start;
+  // A point or a path is not an angle: it takes the script's path.
+  if (t.position.has_value() || !t.path.empty()) return std::nullopt;
   if (t.onset_s != 0.0 || t.pitch_deg != 0.0 || p.head_yaw_deg != 0.0 ||
       p.head_pitch_deg != 0.0 || p.eye_yaw_deg != 0.0 || p.eye_pitch_deg != 0.0)
     return std::nullopt;

@@ -398,12 +398,21 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
   s.conj_start_s = in.saccade_start_s;
   s.conj_end_s = std::max(in.saccade_start_s, in.saccade_end_s);
   // Vergence from its value at the onset to the target's there.
-  double target_vergence = 0.0;
+  // The target's vergence changes as the head turns (a near point's
+  // distance to the eyes does): the larger change, to its value at the
+  // onset pose or at the head's end, sets the duration.
+  double change = 0.0;
+  const double vergence_now = now[0] - now[2];
   if (s.point) {
-    const Fixation f = FixationAt(plan.rig, s.p, h0.yaw_deg, h0.pitch_deg);
-    target_vergence = f.left.yaw_deg - f.right.yaw_deg;
+    const HeadPose h1 = head_now(in.onset_s + in.head_stop_s);
+    for (const HeadPose& h : {h0, h1}) {
+      const Fixation f = FixationAt(plan.rig, s.p, h.yaw_deg, h.pitch_deg);
+      change = std::max(
+          change, std::fabs(f.left.yaw_deg - f.right.yaw_deg - vergence_now));
+    }
+  } else {
+    change = std::fabs(vergence_now);
   }
-  const double change = std::fabs(target_vergence - (now[0] - now[2]));
   const double shortest = in.amplitude_deg < kDepthAloneAmplitudeDeg
                               ? kVergenceMinAloneS
                               : kVergenceMinWithSaccadeS;

@@ -82,11 +82,12 @@ absl::Status ValidateTargetInSpace(const GazeScript& script, size_t k,
 // Vergence's C1 profile on u in [0, 1]: raised-cosine ramps over the
 // first and last kVergenceRampFraction of the movement and a constant
 // velocity between, so its peak velocity is 1 / (1 - ramp) of the mean.
-inline constexpr double kVergenceRampFraction = 0.2;
+inline constexpr double kVergenceRampFraction = 0.1;
 // The vergence's peak velocity it plans for, degrees per second (below the
-// 100 deg/s of human vergence: Collewijn et al. 1995), its longest
+// 100 deg/s of human vergence, Collewijn et al. 1995, with room for the
+// change the head's turning brings to a near point's geometry), its longest
 // duration with a saccade and its shortest for a change of depth alone.
-inline constexpr double kVergencePlanVelocityDegS = 90.0;
+inline constexpr double kVergencePlanVelocityDegS = 80.0;
 inline constexpr double kVergenceMaxS = 0.4;
 inline constexpr double kVergenceMinAloneS = 0.2;
 inline constexpr double kVergenceMinWithSaccadeS = 0.02;
