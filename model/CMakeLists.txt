@@ -14,6 +14,7 @@ add_library(headeye_model
   plan.cc
   request.cc
   script.cc
+  pursuit.cc
   space.cc
   tables.cc
 )

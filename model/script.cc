@@ -268,6 +268,7 @@ struct NaturalPositions {
   double head[2], gaze[2];
   double tau, p_head, p_gaze;
   int head_where;
+  bool pursuit_saccade;  // Inside a path's catch-up saccade.
 };
 inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
   const NaturalShiftPlan& n = s.natural;
@@ -285,6 +286,16 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
                           : n.gaze_brake_end_deg[c];
     out.head[c] = qh + n.head_change_deg[c] * ph.p;
     out.gaze[c] = qg + n.gaze_change_deg[c] * pg.p;
+  }
+  out.pursuit_saccade = false;
+  if (s.pursuit != nullptr) {
+    const internal::PursuitOffsets p =
+        internal::PursuitAt(*s.pursuit, tau, false);
+    for (int c = 0; c < 2; ++c) {
+      out.head[c] += p.h[c];
+      out.gaze[c] += p.g[c];
+    }
+    out.pursuit_saccade = p.in_saccade;
   }
   out.tau = tau;
   out.p_head = ph.p;
@@ -359,6 +370,16 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
   m.width_v = width_v;
   m.head_remaining_s = std::max(0.0, n.head_motion_end_s - tau);
   m.gaze_remaining_s = std::max(0.0, n.gaze_motion_end_s - tau);
+  if (s.pursuit != nullptr) {
+    const internal::PursuitOffsets p =
+        internal::PursuitAt(*s.pursuit, tau, true);
+    for (int c = 0; c < 2; ++c) {
+      m.head_v[c] += p.hv[c];
+      m.head_a[c] += p.ha[c];
+      m.gaze_v[c] += p.gv[c];
+      m.gaze_a[c] += p.ga[c];
+    }
+  }
   return m;
 }
 
@@ -526,6 +547,7 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
   f->gaze_pitch_deg = pos.head[1] + eye_pitch + 0.0;
   f->eye_phase = tau < s.eye_saccade.start_s ? EyePhase::kLatency
                  : tau < s.eye_saccade.end_s ? EyePhase::kSaccade
+                 : pos.pursuit_saccade       ? EyePhase::kSaccade
                  : tau < s.eye_vor.end_s     ? EyePhase::kVor
                                              : EyePhase::kFixation;
   f->head_phase = pos.head_where == 0   ? HeadPhase::kLatency
@@ -722,6 +744,12 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
+    if (s.pursuit != nullptr) {
+      const internal::Direction d =
+          internal::PathDirectionAt(*s.pursuit, t - s.onset_s);
+      f->target_yaw_deg = d.yaw_deg + 0.0;
+      f->target_pitch_deg = d.pitch_deg + 0.0;
+    }
     if (plan.space.enabled) {
       internal::ApplySpace(plan.space, plan.space.shifts[cursor->shift],
                            t - s.onset_s, s.eye_saccade.end_s, f);
@@ -739,6 +767,28 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
   if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
   }
+}
+
+// Plans path target k's pursuit (pursuit.h) on its shift *s, just planned
+// toward the path's first key from the eye midpoint `midpoint`, and makes
+// the shift last until the pursuit has settled.
+void AttachPursuit(const GazeScript& script, size_t k, const Vec3& midpoint,
+                   ShiftPlan* s) {
+  const GazeTarget& t = script.targets[k];
+  const double horizon =
+      k + 1 < script.targets.size() ? script.targets[k + 1].onset_s - t.onset_s
+      : script.end_time_s > 0       ? script.end_time_s - t.onset_s
+                                    : t.path.back().time_s + internal::kPursuitSettleS;
+  const double share[2] = {s->head_share, s->head_share_pitch};
+  s->pursuit = std::make_shared<const internal::PursuitPlan>(
+      internal::PlanPursuit(t, midpoint, share, s->eye_saccade.end_s, horizon,
+                            [&](double tau, double* g) {
+                              const NaturalPositions pos =
+                                  NaturalPositionsAt(*s, tau);
+                              g[0] = pos.gaze[0];
+                              g[1] = pos.gaze[1];
+                            }));
+  s->end_s = std::max(s->end_s, s->onset_s + s->pursuit->still_s);
 }
 
 // Plans the per-eye corrections of shift k, just planned (space.h).
@@ -809,9 +859,11 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   // onset_k, evaluated once here.
   // NATURAL carries the motion too (velocities, the soft limit's width).
   plan.space.rig = internal::RigGeometryOf(script.rig);
-  plan.space.enabled =
-      std::any_of(script.targets.begin(), script.targets.end(),
-                  [](const GazeTarget& t) { return t.position.has_value(); });
+  plan.space.enabled = std::any_of(
+      script.targets.begin(), script.targets.end(), [](const GazeTarget& t) {
+        return t.position.has_value() ||
+               (!t.path.empty() && t.path.front().position.has_value());
+      });
   if (plan.space.enabled) plan.space.shifts.reserve(k_count);
   GazePose pose = script.start;
   Motion motion = RestMotion(pose);
@@ -828,18 +880,27 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
     }
     // A point's shift aims at its direction from the eye midpoint at this
     // pose (behaviour-spec 4.1).
+    // A path's, at its first key's (behaviour-spec 4.3).
     GazeTarget target = script.targets[k];
-    if (target.position.has_value()) {
-      const internal::Direction d = internal::DirectionFrom(
-          internal::EyeMidpointAt(plan.space.rig, pose.head_yaw_deg,
-                                  pose.head_pitch_deg),
-          *target.position);
+    const Vec3 midpoint = internal::EyeMidpointAt(
+        plan.space.rig, pose.head_yaw_deg, pose.head_pitch_deg);
+    const std::optional<Vec3> point = !target.path.empty()
+                                          ? target.path.front().position
+                                          : target.position;
+    if (point.has_value()) {
+      const internal::Direction d = internal::DirectionFrom(midpoint, *point);
       target.yaw_deg = d.yaw_deg;
       target.pitch_deg = d.pitch_deg;
+    } else if (!target.path.empty()) {
+      target.yaw_deg = target.path.front().yaw_deg;
+      target.pitch_deg = target.path.front().pitch_deg;
     }
     absl::StatusOr<ShiftPlan> shift =
         PlanShift(script, k, target, pose, motion, range, tables);
     if (!shift.ok()) return shift.status();
+    if (!target.path.empty()) {
+      AttachPursuit(script, k, midpoint, &*shift);
+    }
     plan.shifts.push_back(*std::move(shift));
     if (plan.space.enabled) PlanSpace(script.mode, range, k, &plan);
     plan.onsets_s.push_back(script.targets[k].onset_s);

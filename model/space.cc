@@ -16,6 +16,7 @@
 #include "headeye/model/numbers.h"
 #include "headeye/model/request.h"
 #include "model/internal/profiles.h"
+#include "model/internal/pursuit.h"
 
 namespace headeye::internal {
 namespace {
@@ -361,6 +362,11 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
     s.point = true;
     s.p = *in.target->position;
   }
+  if (in.path != nullptr && in.path->points) {
+    s.point = true;
+    s.path = in.path;
+    s.p = in.path->key_points.front();
+  }
   const HeadPose h0 = head_now(in.onset_s);
   // The correction the eyes have at the onset, and the previous target.
   double now[4] = {0, 0, 0, 0};
@@ -368,6 +374,12 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
     s.previous_point = previous->point;
     s.previous_p = previous->p;
     s.previous_planned = previous->planned;
+    if (previous->path != nullptr) {
+      // Where the moving point was at this onset.
+      s.previous_p = PathPointAt(*previous->path, in.onset_s - previous_onset_s);
+      s.previous_planned =
+          PathDirectionAt(*previous->path, in.onset_s - previous_onset_s);
+    }
     const auto residual_at = [&](double t, double r[4]) {
       const HeadPose h = head_before(t);
       double actual[4], complete[4];

@@ -13,6 +13,7 @@
 #define HEADEYE_MODEL_INTERNAL_SCRIPT_PLAN_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -25,6 +26,7 @@
 #include "model/internal/blinks.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
+#include "model/internal/pursuit.h"
 #include "model/internal/space.h"
 
 namespace headeye {
@@ -147,6 +149,9 @@ struct ShiftPlan {
   double end_s = 0.0;
   // NATURAL only.
   NaturalShiftPlan natural;
+  // A path target's pursuit (pursuit.h), added to the desired gaze and the
+  // head; null for a fixed target.
+  std::shared_ptr<const internal::PursuitPlan> pursuit;
 };
 
 namespace internal {

@@ -21,6 +21,7 @@
 #define HEADEYE_MODEL_INTERNAL_SPACE_H_
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "absl/functional/function_ref.h"
@@ -29,6 +30,8 @@
 #include "headeye/model/script.h"
 
 namespace headeye::internal {
+
+struct PursuitPlan;
 
 // The rig with its defaults applied: half the interocular distance and the
 // eye midpoint at rest, metres.
@@ -132,6 +135,8 @@ struct SpaceShift {
   Fixation still_fixation;
   // PAPER: the cyclopean direction stays the paper's (no conjugate part).
   bool conjugate = true;
+  // A path of points: p and planned are the path's at each time.
+  std::shared_ptr<const PursuitPlan> path;
 };
 
 struct SpacePlan {
@@ -156,6 +161,8 @@ struct SpaceShiftInput {
   double saccade_end_s = 0.0;    // and its landing.
   double head_stop_s = 0.0;      // From onset: the head's last motion.
   bool conjugate = true;         // False in PAPER.
+  // A path target's plan (null for a fixed one).
+  std::shared_ptr<const PursuitPlan> path;
 };
 
 // Plans shift k's corrections from the previous shift's (nullptr for the
