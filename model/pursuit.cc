@@ -47,10 +47,11 @@ double LagStep(double command, double step, double lag, double* v) {
 
 double PursuitGain(double speed_deg_s) {
   if (speed_deg_s <= kPursuitGainKneeDegS) return kPursuitGainSlow;
-  const double slope = (kPursuitGainSlow - kPursuitGainAt80) /
-                       (80.0 - kPursuitGainKneeDegS);
-  return std::max(kPursuitGainFloor,
-                  kPursuitGainSlow - slope * (speed_deg_s - kPursuitGainKneeDegS));
+  const double slope =
+      (kPursuitGainSlow - kPursuitGainAt80) / (80.0 - kPursuitGainKneeDegS);
+  return std::max(
+      kPursuitGainFloor,
+      kPursuitGainSlow - slope * (speed_deg_s - kPursuitGainKneeDegS));
 }
 
 Vec3 PathPointAt(const PursuitPlan& plan, double tau) {
@@ -102,10 +103,10 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
     const double a00 = (12 * s - 6) / (dt * dt), a10 = (6 * s - 4) / dt;
     const double a01 = (-12 * s + 6) / (dt * dt), a11 = (6 * s - 2) / dt;
     for (int c = 0; c < 2; ++c) {
-      out.g[c] = h00 * a.g[c] + h10 * dt * a.gv[c] + h01 * b.g[c] +
-                 h11 * dt * b.gv[c];
-      out.h[c] = h00 * a.h[c] + h10 * dt * a.hv[c] + h01 * b.h[c] +
-                 h11 * dt * b.hv[c];
+      out.g[c] =
+          h00 * a.g[c] + h10 * dt * a.gv[c] + h01 * b.g[c] + h11 * dt * b.gv[c];
+      out.h[c] =
+          h00 * a.h[c] + h10 * dt * a.hv[c] + h01 * b.h[c] + h11 * dt * b.hv[c];
       if (rates) {
         out.gv[c] = d00 * a.g[c] + d10 * a.gv[c] + d01 * b.g[c] + d11 * b.gv[c];
         out.hv[c] = d00 * a.h[c] + d10 * a.hv[c] + d01 * b.h[c] + d11 * b.hv[c];
@@ -129,7 +130,8 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
       for (int c = 0; c < 2; ++c) {
         out.g[c] += q.before[c] + q.amplitude[c] * p;
         if (rates) {
-          out.gv[c] += q.amplitude[c] * SkewedMinimumJerkVelocity(u, q.skew) / d;
+          out.gv[c] +=
+              q.amplitude[c] * SkewedMinimumJerkVelocity(u, q.skew) / d;
           out.ga[c] += q.amplitude[c] *
                        SkewedMinimumJerkAcceleration(u, q.skew) / (d * d);
         }
@@ -186,8 +188,7 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
   for (size_t n = 1; n < knots; ++n) {
     for (int i = 0; i < per_knot; ++i) {
       // The step [tau0, tau0 + step) with the commands seen a latency ago.
-      const double tau0 =
-          (static_cast<double>((n - 1) * per_knot + i)) * step;
+      const double tau0 = (static_cast<double>((n - 1) * per_knot + i)) * step;
       double v[2];
       velocity(tau0 + step - kPursuitLatencyS, v);
       const double speed = std::hypot(v[0], v[1]);
@@ -231,8 +232,7 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
     const PursuitOffsets p = PursuitAt(plan, tau, true);
     const double slip[2] = {tv[0] - p.gv[0], tv[1] - p.gv[1]};
     const double closing = -(pe[0] * slip[0] + pe[1] * slip[1]);
-    const double crossing =
-        closing > 0.0 ? error * error / closing : kInfinity;
+    const double crossing = closing > 0.0 ? error * error / closing : kInfinity;
     if (crossing >= kCrossMinS && crossing <= kCrossMaxS) continue;
     // Aim where the target, moving on as now, will be a lead after the
     // landing; the duration from the main sequence, twice refined.
@@ -240,8 +240,8 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
     q.start_s = tau;
     double amplitude = error, duration = 0.0;
     for (int iteration = 0; iteration < 3; ++iteration) {
-      duration = kNaturalSaccadeDurationScale *
-                 MainSequenceDurationS(amplitude);
+      duration =
+          kNaturalSaccadeDurationScale * MainSequenceDurationS(amplitude);
       const double aim = tau + duration + kCatchUpLeadS;
       double b[2];
       base(aim, b);
@@ -266,9 +266,9 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
   plan.saccades = std::move(saccades);
   plan.saccade_total[0] = sum[0];
   plan.saccade_total[1] = sum[1];
-  plan.still_s = std::max(
-      static_cast<double>(plan.knots.size() - 1) * kPursuitKnotS,
-      plan.saccades.empty() ? 0.0 : plan.saccades.back().end_s);
+  plan.still_s =
+      std::max(static_cast<double>(plan.knots.size() - 1) * kPursuitKnotS,
+               plan.saccades.empty() ? 0.0 : plan.saccades.back().end_s);
   return plan;
 }
 

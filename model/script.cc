@@ -775,10 +775,11 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
 void AttachPursuit(const GazeScript& script, size_t k, const Vec3& midpoint,
                    ShiftPlan* s) {
   const GazeTarget& t = script.targets[k];
-  const double horizon =
-      k + 1 < script.targets.size() ? script.targets[k + 1].onset_s - t.onset_s
-      : script.end_time_s > 0       ? script.end_time_s - t.onset_s
-                                    : t.path.back().time_s + internal::kPursuitSettleS;
+  const double horizon = k + 1 < script.targets.size()
+                             ? script.targets[k + 1].onset_s - t.onset_s
+                         : script.end_time_s > 0
+                             ? script.end_time_s - t.onset_s
+                             : t.path.back().time_s + internal::kPursuitSettleS;
   const double share[2] = {s->head_share, s->head_share_pitch};
   s->pursuit = std::make_shared<const internal::PursuitPlan>(
       internal::PlanPursuit(t, midpoint, share, s->eye_saccade.end_s, horizon,
@@ -810,6 +811,10 @@ void PlanSpace(SynthesisMode mode, const OculomotorRange& range, size_t k,
   in.head_stop_s = mode == SynthesisMode::kNatural ? s.natural.head_motion_end_s
                                                    : s.head_movement.end_s;
   in.conjugate = mode != SynthesisMode::kPaper;
+  in.path = s.pursuit;
+  if (s.pursuit != nullptr) {
+    in.head_stop_s = std::max(in.head_stop_s, s.pursuit->still_s);
+  }
   const ShiftPlan* previous = k > 0 ? &plan->shifts[k - 1] : nullptr;
   plan->space.shifts.push_back(internal::PlanSpaceShift(
       plan->space, in, k > 0 ? &plan->space.shifts[k - 1] : nullptr,
@@ -884,9 +889,8 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
     GazeTarget target = script.targets[k];
     const Vec3 midpoint = internal::EyeMidpointAt(
         plan.space.rig, pose.head_yaw_deg, pose.head_pitch_deg);
-    const std::optional<Vec3> point = !target.path.empty()
-                                          ? target.path.front().position
-                                          : target.position;
+    const std::optional<Vec3> point =
+        !target.path.empty() ? target.path.front().position : target.position;
     if (point.has_value()) {
       const internal::Direction d = internal::DirectionFrom(midpoint, *point);
       target.yaw_deg = d.yaw_deg;

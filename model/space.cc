@@ -131,7 +131,11 @@ void Corrections(const SpacePlan& plan, const SpaceShift& s, double tau,
                             (s.vergence_end_s - s.vergence_start_s))
           : (tau >= s.vergence_end_s ? 1.0 : 0.0);
   double conj[2] = {0, 0}, dif[4] = {0, 0, 0, 0};
-  if (s.point) {
+  if (s.point && s.path != nullptr) {
+    CompleteTerms(plan.rig, PathPointAt(*s.path, tau),
+                  PathDirectionAt(*s.path, tau), s.conjugate, yaw, pitch, conj,
+                  dif, fixation);
+  } else if (s.point) {
     CompleteTerms(plan.rig, s.p, s.planned, s.conjugate, yaw, pitch, conj, dif,
                   fixation);
   }
@@ -376,7 +380,8 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
     s.previous_planned = previous->planned;
     if (previous->path != nullptr) {
       // Where the moving point was at this onset.
-      s.previous_p = PathPointAt(*previous->path, in.onset_s - previous_onset_s);
+      s.previous_p =
+          PathPointAt(*previous->path, in.onset_s - previous_onset_s);
       s.previous_planned =
           PathDirectionAt(*previous->path, in.onset_s - previous_onset_s);
     }

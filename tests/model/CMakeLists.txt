@@ -23,6 +23,7 @@ add_executable(headeye_model_test
   clip_test.cc
   points_validation_test.cc
   points_test.cc
+  pursuit_test.cc
 )
 target_include_directories(headeye_model_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(headeye_model_test PRIVATE headeye::model GTest::gtest GTest::gmock GTest::gtest_main)
