@@ -13,6 +13,7 @@
 #define HEADEYE_MODEL_INTERNAL_SCRIPT_PLAN_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -25,6 +26,8 @@
 #include "model/internal/blinks.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
+#include "model/internal/pursuit.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 
@@ -146,6 +149,9 @@ struct ShiftPlan {
   double end_s = 0.0;
   // NATURAL only.
   NaturalShiftPlan natural;
+  // A path target's pursuit (pursuit.h), added to the desired gaze and the
+  // head; null for a fixed target.
+  std::shared_ptr<const internal::PursuitPlan> pursuit;
 };
 
 namespace internal {
@@ -156,6 +162,8 @@ struct ScriptPlanData {
   std::vector<double> onsets_s;   // targets[k].onset_s, for the search.
   std::vector<ShiftPlan> shifts;  // One per target, in onset order.
   BlinkPlan blinks;
+  // Point targets' per-eye corrections (disabled without points).
+  internal::SpacePlan space;
   // Behaviour-spec 2.6: t_end (end_time_s, or the latest shift end when it
   // is 0), seconds, and N = ceil(t_end * fps - 1e-9) + 1 <= kMaxScriptFrames.
   double end_time_s = 0.0;
