@@ -13,7 +13,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -69,6 +71,14 @@ std::string ExampleWithBlinks() {
   text.insert(brace + 1, "\n  \"blinks\": true, \"seed\": 7,");
   return text;
 }
+
+// Two points, the first 0.35 m in front and a little to the left: the
+// eyes converge on it (each eye its own yaw), then turn to a far one.
+constexpr char kNearPointScript[] =
+    R"({"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL",
+ "blinks": true, "seed": 3, "targets": [
+  {"onsetS": 0.2, "position": {"xM": 0.1, "yM": 0.0, "zM": 0.35}, "displayTimeS": 1.2},
+  {"onsetS": 1.4, "position": {"xM": -0.3, "yM": 0.1, "zM": 1.5}, "displayTimeS": 1.2}]})";
 
 // A 10-minute clip at 60 fps (36,001 frames): a target every 5 s.
 std::string TenMinuteScript() {
@@ -320,6 +330,37 @@ TEST_F(ViewBrowserTest, PoseEqualsTheFramesLocal) {
   const std::string script = ExampleWithBlinks();
   ASSERT_TRUE(WriteFile(dir_.File("script.json"), script));
   ASSERT_TRUE(WriteFile(dir_.File("reference.json"), ReferenceJson(script)));
+  ViewProcess view;
+  ASSERT_TRUE(view.Start({"--local"}));
+  std::cout << Browser({"pose", view.url(), dir_.File("script.json"),
+                        dir_.File("reference.json")});
+  view.Stop();
+}
+
+// Converging eyes: the page turns each eye by its own channels.
+TEST_F(ViewBrowserTest, PoseEqualsTheFramesOfConvergingEyes) {
+  const std::string script = kNearPointScript;
+  const std::string reference = ReferenceJson(script);
+  // The clip has vergence, so the left and right eyes' columns differ and
+  // a page that mixed them up would fail.
+  std::unique_ptr<client::Client> local = client::MakeLocalClient();
+  absl::StatusOr<cli::ClipInput> clip = cli::ParseScriptClip(
+      script, {}, cli::ModelChoice{DefaultModelTables(), "paper"});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  double vergence = 0;
+  ASSERT_TRUE(local
+                  ->SynthesizeClip(
+                      clip->source, clip->start_frame,
+                      [&](const Frame& f) {
+                        vergence = std::max(
+                            vergence,
+                            std::abs(f.left_eye_yaw_deg - f.right_eye_yaw_deg));
+                        return absl::OkStatus();
+                      })
+                  .ok());
+  ASSERT_GT(vergence, 5.0);
+  ASSERT_TRUE(WriteFile(dir_.File("script.json"), script));
+  ASSERT_TRUE(WriteFile(dir_.File("reference.json"), reference));
   ViewProcess view;
   ASSERT_TRUE(view.Start({"--local"}));
   std::cout << Browser({"pose", view.url(), dir_.File("script.json"),
