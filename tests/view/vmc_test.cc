@@ -250,9 +250,8 @@ std::vector<Frame> ModelFrames(const std::string& script) {
 
 // Plays the example with blinks through `headeye play BACKEND...` to a
 // loopback UDP receiver and checks every bundle against the model.
-void PlayAndCheck(const std::vector<std::string>& backend) {
-  std::string script = ReadFile(kExample);
-  script.insert(script.find('{') + 1, "\n  \"blinks\": true, \"seed\": 7,");
+void PlayAndCheck(const std::vector<std::string>& backend,
+                  const std::string& script) {
   TempDir dir;
   ASSERT_TRUE(WriteFile(dir.File("script.json"), script));
   const std::vector<Frame> frames = ModelFrames(script);
@@ -338,14 +337,35 @@ void PlayAndCheck(const std::vector<std::string>& backend) {
               0.05 + 0.02 * want_s);
 }
 
+// The NPC example with blinks.
+std::string ExampleWithBlinks() {
+  std::string script = ReadFile(kExample);
+  script.insert(script.find('{') + 1, "\n  \"blinks\": true, \"seed\": 7,");
+  return script;
+}
+
 TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTimeLocal) {
-  PlayAndCheck({"--local"});
+  PlayAndCheck({"--local"}, ExampleWithBlinks());
+}
+
+// A near point: the eyes converge, so LeftEye and RightEye differ.
+TEST(VmcPlayTest, EachEyeBoneHasItsOwnEyesAngles) {
+  const std::string script = R"({"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL",
+   "targets": [{"onsetS": 0.1, "position": {"xM": 0.1, "yM": 0.0, "zM": 0.35},
+   "displayTimeS": 2.0}]})";
+  double vergence = 0;
+  for (const Frame& f : ModelFrames(script)) {
+    vergence =
+        std::max(vergence, std::abs(f.left_eye_yaw_deg - f.right_eye_yaw_deg));
+  }
+  ASSERT_GT(vergence, 5.0);
+  PlayAndCheck({"--local"}, script);
 }
 
 TEST(VmcPlayTest, LoopbackReceiverGetsEveryFrameOnTimeFromAServer) {
   headeye::testing::ServerProcess server;
   ASSERT_TRUE(server.Start());
-  PlayAndCheck({"--target=" + server.target()});
+  PlayAndCheck({"--target=" + server.target()}, ExampleWithBlinks());
 }
 
 TEST(VmcPlayTest, RefusesABadDestinationAndSpeed) {
