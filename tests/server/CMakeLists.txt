@@ -23,6 +23,11 @@ endforeach()
 headeye_test(headeye_script_service_test LABEL server
   SOURCES script_service_test.cc
   LIBS headeye_server headeye::wire headeye_health_proto)
+# Targets in space over the wire: the error rows of points, paths and the
+# rig; frames with points and paths equal to the model's.
+headeye_test(headeye_space_service_test LABEL server
+  SOURCES space_service_test.cc
+  LIBS headeye_server headeye::wire headeye_health_proto)
 # Hostile load: a client's share of the call slots, the stall timeout.
 headeye_test(headeye_fair_share_test LABEL server SOURCES fair_share_test.cc
   LIBS headeye_server headeye::wire)
