@@ -744,7 +744,8 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
-    if (s.pursuit != nullptr) {
+    // An angle path's current key (a point path's fields are ApplySpace's).
+    if (s.pursuit != nullptr && !s.pursuit->points) {
       const internal::Direction d =
           internal::PathDirectionAt(*s.pursuit, t - s.onset_s);
       f->target_yaw_deg = d.yaw_deg + 0.0;

@@ -446,6 +446,41 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
   const HeadPose hs = head_now(in.onset_s + s.still_s);
   Corrections(plan, s, s.still_s, hs.yaw_deg, hs.pitch_deg, s.still,
               &s.still_fixation);
+  // Nothing to tabulate where both targets are at infinity (the
+  // corrections are 0 and cost nothing).
+  if (s.still_s > 0.0 && (s.point || s.previous_point || s.residual)) {
+    const auto exact = [&](double tau, double v[kSpaceChannels]) {
+      tau = std::clamp(tau, 0.0, s.still_s);
+      const HeadPose h = head_now(in.onset_s + tau);
+      Fixation f;
+      Corrections(plan, s, tau, h.yaw_deg, h.pitch_deg, v, &f);
+      v[4] = f.from_midpoint.yaw_deg;
+      v[5] = f.from_midpoint.pitch_deg;
+      v[6] = f.distance_m;
+    };
+    const size_t m =
+        static_cast<size_t>(std::ceil(s.still_s / kSpaceKnotS - 1e-9));
+    const size_t count = std::max<size_t>(m, 1);
+    s.knot_s = s.still_s / static_cast<double>(count);
+    s.knots.resize(count + 1);
+    constexpr double kStepS = 1e-5;
+    for (size_t i = 0; i <= count; ++i) {
+      const double tau =
+          i == count ? s.still_s : static_cast<double>(i) * s.knot_s;
+      SpaceKnot& k = s.knots[i];
+      exact(tau, k.value);
+      // One-sided at the ends (the rate at the onset from the right, at
+      // still_s from the left).
+      double lo[kSpaceChannels], hi[kSpaceChannels];
+      const double a = i == 0 ? tau : tau - kStepS;
+      const double b = i == count ? tau : tau + kStepS;
+      exact(a, lo);
+      exact(b, hi);
+      for (int c = 0; c < kSpaceChannels; ++c) {
+        k.rate[c] = (hi[c] - lo[c]) / (b - a);
+      }
+    }
+  }
   return s;
 }
 
@@ -455,6 +490,30 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
   if (tau >= s.still_s) {
     for (int i = 0; i < 4; ++i) out[i] = s.still[i];
     if (fixation != nullptr) *fixation = s.still_fixation;
+    return;
+  }
+  if (!s.knots.empty()) {
+    (void)head_yaw_deg;
+    (void)head_pitch_deg;
+    const double x = std::max(tau, 0.0) / s.knot_s;
+    const size_t last = s.knots.size() - 1;
+    const size_t i = std::min(static_cast<size_t>(x), last - 1);
+    const double u = x - static_cast<double>(i);
+    const SpaceKnot& a = s.knots[i];
+    const SpaceKnot& b = s.knots[i + 1];
+    const double u2 = u * u, u3 = u2 * u;
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = (u3 - 2 * u2 + u) * s.knot_s;
+    const double h01 = -2 * u3 + 3 * u2, h11 = (u3 - u2) * s.knot_s;
+    double v[kSpaceChannels];
+    for (int c = 0; c < kSpaceChannels; ++c) {
+      v[c] = h00 * a.value[c] + h10 * a.rate[c] + h01 * b.value[c] +
+             h11 * b.rate[c];
+    }
+    for (int c = 0; c < 4; ++c) out[c] = v[c];
+    if (fixation != nullptr) {
+      fixation->from_midpoint = {v[4], v[5]};
+      fixation->distance_m = v[6];
+    }
     return;
   }
   Fixation unused;

@@ -103,6 +103,21 @@ inline constexpr double kResidualFadeS = 0.1;
 
 double VergenceProfile(double u);
 
+// The corrections and the target's fields are a known function of time
+// once the shift is planned (the head's curves are), so they are
+// tabulated at planning: knots at most kSpaceKnotS apart over
+// [0, still_s], the last exactly at still_s, each with its values and
+// their time derivatives, read by cubic Hermite interpolation (C1, and
+// within about 1e-4 deg of the exact geometry once landed; the tests
+// check each eye to 0.05 deg). Frames then cost a division and a few
+// multiply-adds instead of the trigonometry.
+inline constexpr double kSpaceKnotS = 0.02;
+inline constexpr int kSpaceChannels = 7;  // 4 corrections, yaw, pitch, m.
+struct SpaceKnot {
+  double value[kSpaceChannels];
+  double rate[kSpaceChannels];
+};
+
 // The per-eye corrections of one shift, times from its onset.
 struct SpaceShift {
   // The current and the previous target's point, when they are points
@@ -137,6 +152,9 @@ struct SpaceShift {
   bool conjugate = true;
   // A path of points: p and planned are the path's at each time.
   std::shared_ptr<const PursuitPlan> path;
+  // The tabulation of [0, still_s): knots every knot_s.
+  double knot_s = 0.0;
+  std::vector<SpaceKnot> knots;
 };
 
 struct SpacePlan {
