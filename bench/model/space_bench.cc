@@ -3,7 +3,9 @@
 //
 // Targets in space beside the angle script they extend, in one process so
 // the rows read side by side (items_per_second = frames per second, one
-// core), each a whole clip through Clip::Evaluate in chunks of 4096:
+// core), each a whole clip through Clip::Evaluate in chunks of 4096, without
+// blinks (their cost is the angle scripts' own), and Clip::Make of each
+// (".../plan", plans per second):
 //  - Space/<mode>/angles_100targets_2min_60fps: the game-like script of
 //    clip_bench.cc, every target an angle (the baseline);
 //  - Space/<mode>/points_100targets_2min_60fps: the same onsets, every
@@ -32,8 +34,6 @@ GazeScript Angles(SynthesisMode mode) {
   GazeScript s;
   s.fps = 60.0;
   s.mode = mode;
-  s.blinks = true;
-  s.seed = 7;
   s.end_time_s = 120.0;
   for (size_t k = 0; k < 100; ++k) {
     const double phase = static_cast<double>(k % 7) / 7.0;
@@ -63,8 +63,6 @@ GazeScript Paths() {
   GazeScript s;
   s.fps = 60.0;
   s.mode = SynthesisMode::kNatural;
-  s.blinks = true;
-  s.seed = 7;
   s.end_time_s = 120.0;
   for (size_t k = 0; k < 20; ++k) {
     const double onset = 6.0 * static_cast<double>(k);
@@ -101,6 +99,13 @@ void Run(benchmark::State& state, const GazeScript& script) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * n);
 }
 
+void Plan(benchmark::State& state, const GazeScript& script) {
+  for (auto _ : state) {
+    absl::StatusOr<Clip> clip = Clip::Make(script);
+    benchmark::DoNotOptimize(clip);
+  }
+}
+
 const bool kRegistered = [] {
   for (const auto& [mode, name] :
        {std::pair{SynthesisMode::kGazeLocked, "gaze_locked"},
@@ -112,9 +117,17 @@ const bool kRegistered = [] {
     benchmark::RegisterBenchmark(
         (prefix + "points_100targets_2min_60fps").c_str(),
         [mode = mode](benchmark::State& st) { Run(st, Points(mode)); });
+    benchmark::RegisterBenchmark(
+        (prefix + "angles_100targets_2min_60fps/plan").c_str(),
+        [mode = mode](benchmark::State& st) { Plan(st, Angles(mode)); });
+    benchmark::RegisterBenchmark(
+        (prefix + "points_100targets_2min_60fps/plan").c_str(),
+        [mode = mode](benchmark::State& st) { Plan(st, Points(mode)); });
   }
   benchmark::RegisterBenchmark("Space/natural/paths_20targets_2min_60fps",
                                [](benchmark::State& st) { Run(st, Paths()); });
+  benchmark::RegisterBenchmark("Space/natural/paths_20targets_2min_60fps/plan",
+                               [](benchmark::State& st) { Plan(st, Paths()); });
   return true;
 }();
 
