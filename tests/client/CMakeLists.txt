@@ -17,6 +17,9 @@ headeye_test(headeye_script_client_test LABEL client
   SOURCES script_client_test.cc LIBS headeye::client)
 headeye_test(headeye_cli_script_test LABEL client SOURCES cli_script_test.cc
   LIBS headeye::wire)
+# `headeye script` with points and paths (the two examples).
+headeye_test(headeye_cli_space_test LABEL client SOURCES cli_space_test.cc
+  LIBS headeye::wire)
 # --model (a file locally, a name remotely), `headeye models`.
 headeye_test(headeye_cli_models_test LABEL client SOURCES cli_models_test.cc
   LIBS headeye::model_file)
