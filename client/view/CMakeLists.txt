@@ -33,7 +33,8 @@ if(NOT EXISTS ${HEADEYE_THREE_DIR}/build/three.module.js)
     "(scripts/setup.sh installs the npm tools); view will say so when run")
   set(three_files "")
 endif()
-file(GLOB example_scripts ${PROJECT_SOURCE_DIR}/examples/scripts/*.json)
+file(GLOB example_scripts CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/examples/scripts/*.json)
 
 # The build tree's copy, refreshed whenever a source file changes.
 set(view_build_dir $<TARGET_FILE_DIR:headeye>/${view_relative})
