@@ -66,8 +66,19 @@ renderer.setSize(canvas.width, canvas.height, false);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xdfe3e8);
 const camera = new THREE.PerspectiveCamera(36, canvas.width / canvas.height, 0.01, 10);
-camera.position.set(0.22, 0.18, 0.78);
-camera.lookAt(0, 0.05, 0.1);
+// Where the camera stands: a three-quarter view from the character's left,
+// the face, or from above (targets in front and converging eyes).
+const cameras = {
+  'three-quarter': [[0.22, 0.18, 0.78], [0, 0.05, 0.1]],
+  front: [[0, 0.09, 0.95], [0, 0.06, 0]],
+  above: [[0.0, 1.0, -0.05], [0, 0.05, 0.25]],
+};
+function placeCamera(name) {
+  const [position, target] = cameras[name] || cameras['three-quarter'];
+  camera.position.set(...position);
+  camera.lookAt(...target);
+}
+placeCamera('three-quarter');
 scene.add(new THREE.HemisphereLight(0xffffff, 0x667080, 1.6));
 const sun = new THREE.DirectionalLight(0xffffff, 1.8);
 sun.position.set(0.5, 1, 1.2);
@@ -143,7 +154,8 @@ const leftEye = makeEye(EYE_X, 0x3b6ea8);
 const rightEye = makeEye(-EYE_X, 0x3b8a58);
 
 // The current target: a marker in the body frame seen from the eye
-// midpoint, at its distance (or on a 0.2 m sphere for one at infinity, to stay in view).
+// midpoint (where the head has carried it), at its distance (or on a 0.2 m
+// sphere for one at infinity, to stay in view).
 const marker = new THREE.Mesh(new THREE.SphereGeometry(0.008, 16, 12), new THREE.MeshLambertMaterial({ color: 0xd03030 }));
 scene.add(marker);
 const eyeMid = new THREE.Vector3(0, EYE_Y, EYE_Z);
@@ -290,7 +302,10 @@ function show(t) {
   const hasTarget = c.target_yaw_deg[i] !== 0 || c.target_pitch_deg[i] !== 0 || c.fixation_distance_m[i] > 0;
   marker.visible = hasTarget;
   const distance = c.fixation_distance_m[i] > 0 ? c.fixation_distance_m[i] : 0.2;
-  marker.position.copy(eyeMid).addScaledVector(direction(c.target_yaw_deg[i], c.target_pitch_deg[i]), distance);
+  // From where the eye midpoint is now: the head has turned it.
+  head.updateMatrixWorld();
+  marker.position.copy(head.localToWorld(eyeMid.clone()))
+    .addScaledVector(direction(c.target_yaw_deg[i], c.target_pitch_deg[i]), distance);
   renderer.render(scene, camera);
   $('time').textContent = `${time.toFixed(3)} s  frame ${c.index[i]}`;
   $('scrub').value = String(i);
@@ -334,6 +349,10 @@ $('scrub').addEventListener('input', () => {
   show(clip.columns.time_s[Number($('scrub').value)]);
 });
 $('rays').addEventListener('change', () => show(time));
+$('camera').addEventListener('change', () => {
+  placeCamera($('camera').value);
+  show(time);
+});
 
 // ---- Loading scripts ------------------------------------------------------
 
@@ -354,6 +373,9 @@ function showError(error) {
 async function load(script) {
   const text = typeof script === 'string' ? script : JSON.stringify(script, null, 2);
   $('editor').value = text;
+  // The example menu names the script only when it is that example.
+  const example = examples.find((e) => e.text === text);
+  $('examples').value = example ? example.name : '';
   const params = new URLSearchParams();
   if ($('mode').value) params.set('mode', $('mode').value);
   if ($('model').value) params.set('model', $('model').value);
@@ -415,6 +437,10 @@ async function start() {
     $('model').append(option);
   }
   examples = list;
+  const own = document.createElement('option');
+  own.value = '';
+  own.textContent = '(your script)';
+  $('examples').append(own);
   for (const e of examples) {
     const option = document.createElement('option');
     option.value = option.textContent = e.name;
