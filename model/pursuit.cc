@@ -73,7 +73,9 @@ Direction PathDirectionAt(const PursuitPlan& plan, double tau) {
           a.pitch_deg + (b.pitch_deg - a.pitch_deg) * s.u};
 }
 
-PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
+template <bool rates>
+__attribute__((always_inline)) inline PursuitOffsets PursuitAtT(
+    const PursuitPlan& plan, double tau) {
   PursuitOffsets out;
   if (!(tau > 0.0) || plan.knots.empty()) return out;
   // The smooth parts: cubic Hermite between the knots around tau.
@@ -84,7 +86,7 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
     for (int c = 0; c < 2; ++c) {
       out.g[c] = k.g[c];
       out.h[c] = k.h[c];
-      if (rates) {
+      if constexpr (rates) {
         out.gv[c] = k.gv[c];
         out.hv[c] = k.hv[c];
       }
@@ -107,7 +109,7 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
           h00 * a.g[c] + h10 * dt * a.gv[c] + h01 * b.g[c] + h11 * dt * b.gv[c];
       out.h[c] =
           h00 * a.h[c] + h10 * dt * a.hv[c] + h01 * b.h[c] + h11 * dt * b.hv[c];
-      if (rates) {
+      if constexpr (rates) {
         out.gv[c] = d00 * a.g[c] + d10 * a.gv[c] + d01 * b.g[c] + d11 * b.gv[c];
         out.hv[c] = d00 * a.h[c] + d10 * a.hv[c] + d01 * b.h[c] + d11 * b.hv[c];
         out.ga[c] = a00 * a.g[c] + a10 * a.gv[c] + a01 * b.g[c] + a11 * b.gv[c];
@@ -115,13 +117,17 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
       }
     }
   }
-  // The catch-up saccades, added to the gaze.
-  const auto it = std::upper_bound(plan.saccade_starts.begin(),
-                                   plan.saccade_starts.end(), tau);
-  if (it != plan.saccade_starts.begin()) {
-    const CatchUpSaccade& q =
-        plan.saccades[static_cast<size_t>(it - plan.saccade_starts.begin()) -
-                      1];
+  // The catch-up saccades, added to the gaze: the knot's last one, or the
+  // next if it has started since.
+  if (plan.saccades.empty()) return out;
+  const size_t knot = std::min(static_cast<size_t>(x), last);
+  long j = plan.knots[knot].saccade;
+  if (j + 1 < static_cast<long>(plan.saccades.size()) &&
+      plan.saccade_starts[static_cast<size_t>(j + 1)] <= tau) {
+    ++j;
+  }
+  if (j >= 0) {
+    const CatchUpSaccade& q = plan.saccades[static_cast<size_t>(j)];
     if (tau < q.end_s) {
       const double d = q.end_s - q.start_s;
       const double u = (tau - q.start_s) / d;
@@ -129,7 +135,7 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
       out.in_saccade = true;
       for (int c = 0; c < 2; ++c) {
         out.g[c] += q.before[c] + q.amplitude[c] * p;
-        if (rates) {
+        if constexpr (rates) {
           out.gv[c] +=
               q.amplitude[c] * SkewedMinimumJerkVelocity(u, q.skew) / d;
           out.ga[c] += q.amplitude[c] *
@@ -141,6 +147,28 @@ PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
     }
   }
   return out;
+}
+
+PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates) {
+  return rates ? PursuitAtT<true>(plan, tau) : PursuitAtT<false>(plan, tau);
+}
+
+bool AddPursuitPositions(const PursuitPlan& plan, double tau, double gaze[2],
+                         double head[2]) {
+  if (!(tau > 0.0) || plan.knots.empty()) {
+    // PursuitAt's zeros, added.
+    for (int c = 0; c < 2; ++c) {
+      gaze[c] += 0.0;
+      head[c] += 0.0;
+    }
+    return false;
+  }
+  const PursuitOffsets p = PursuitAtT<false>(plan, tau);
+  for (int c = 0; c < 2; ++c) {
+    gaze[c] += p.g[c];
+    head[c] += p.h[c];
+  }
+  return p.in_saccade;
 }
 
 PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
@@ -184,6 +212,7 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
   // The smooth parts, integrated step by step.
   plan.knots.reserve(knots);
   PursuitKnot k = {};
+  k.saccade = -1;
   plan.knots.push_back(k);
   for (size_t n = 1; n < knots; ++n) {
     for (int i = 0; i < per_knot; ++i) {
@@ -264,6 +293,20 @@ PursuitPlan PlanPursuit(const GazeTarget& t, const Vec3& midpoint,
   }
   plan.saccade_starts = std::move(starts);
   plan.saccades = std::move(saccades);
+  // Each knot's last saccade started by its time (past the last knot,
+  // every one has).
+  long j = -1;
+  for (size_t n = 0; n < plan.knots.size(); ++n) {
+    const double tau = static_cast<double>(n) * kPursuitKnotS;
+    while (j + 1 < static_cast<long>(plan.saccade_starts.size()) &&
+           plan.saccade_starts[static_cast<size_t>(j + 1)] <= tau) {
+      ++j;
+    }
+    plan.knots[n].saccade = static_cast<int>(j);
+  }
+  if (!plan.knots.empty()) {
+    plan.knots.back().saccade = static_cast<int>(plan.saccades.size()) - 1;
+  }
   plan.saccade_total[0] = sum[0];
   plan.saccade_total[1] = sum[1];
   plan.still_s =

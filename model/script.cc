@@ -289,13 +289,8 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
   }
   out.pursuit_saccade = false;
   if (s.pursuit != nullptr) {
-    const internal::PursuitOffsets p =
-        internal::PursuitAt(*s.pursuit, tau, false);
-    for (int c = 0; c < 2; ++c) {
-      out.head[c] += p.h[c];
-      out.gaze[c] += p.g[c];
-    }
-    out.pursuit_saccade = p.in_saccade;
+    out.pursuit_saccade =
+        internal::AddPursuitPositions(*s.pursuit, tau, out.gaze, out.head);
   }
   out.tau = tau;
   out.p_head = ph.p;

@@ -157,6 +157,25 @@ void Corrections(const SpacePlan& plan, const SpaceShift& s, double tau,
   }
 }
 
+// The tabulated channels at tau in [0, still_s): cubic Hermite between the
+// knots around it.
+__attribute__((always_inline)) inline void HermiteAt(const SpaceShift& s,
+                                                     double tau, double* v) {
+  const double x = std::max(tau, 0.0) / s.knot_s;
+  const size_t last = s.knots.size() - 1;
+  const size_t i = std::min(static_cast<size_t>(x), last - 1);
+  const double u = x - static_cast<double>(i);
+  const SpaceKnot& a = s.knots[i];
+  const SpaceKnot& b = s.knots[i + 1];
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = (u3 - 2 * u2 + u) * s.knot_s;
+  const double h01 = -2 * u3 + 3 * u2, h11 = (u3 - u2) * s.knot_s;
+  for (int c = 0; c < kSpaceChannels; ++c) {
+    v[c] =
+        h00 * a.value[c] + h10 * a.rate[c] + h01 * b.value[c] + h11 * b.rate[c];
+  }
+}
+
 }  // namespace
 
 RigGeometry RigGeometryOf(const Rig& rig) {
@@ -493,22 +512,8 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
     return;
   }
   if (!s.knots.empty()) {
-    (void)head_yaw_deg;
-    (void)head_pitch_deg;
-    const double x = std::max(tau, 0.0) / s.knot_s;
-    const size_t last = s.knots.size() - 1;
-    const size_t i = std::min(static_cast<size_t>(x), last - 1);
-    const double u = x - static_cast<double>(i);
-    const SpaceKnot& a = s.knots[i];
-    const SpaceKnot& b = s.knots[i + 1];
-    const double u2 = u * u, u3 = u2 * u;
-    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = (u3 - 2 * u2 + u) * s.knot_s;
-    const double h01 = -2 * u3 + 3 * u2, h11 = (u3 - u2) * s.knot_s;
     double v[kSpaceChannels];
-    for (int c = 0; c < kSpaceChannels; ++c) {
-      v[c] = h00 * a.value[c] + h10 * a.rate[c] + h01 * b.value[c] +
-             h11 * b.rate[c];
-    }
+    HermiteAt(s, tau, v);
     for (int c = 0; c < 4; ++c) out[c] = v[c];
     if (fixation != nullptr) {
       fixation->from_midpoint = {v[4], v[5]};
@@ -523,9 +528,28 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
                 double saccade_end_s, Frame* f) {
+  // SpaceCorrections' values, read without the Fixation in between.
   double c[4];
-  Fixation fx;
-  SpaceCorrections(plan, s, tau, f->head_yaw_deg, f->head_pitch_deg, c, &fx);
+  double target_yaw, target_pitch, distance;
+  if (tau >= s.still_s) {
+    for (int i = 0; i < 4; ++i) c[i] = s.still[i];
+    target_yaw = s.still_fixation.from_midpoint.yaw_deg;
+    target_pitch = s.still_fixation.from_midpoint.pitch_deg;
+    distance = s.still_fixation.distance_m;
+  } else if (!s.knots.empty()) {
+    double v[kSpaceChannels];
+    HermiteAt(s, tau, v);
+    for (int i = 0; i < 4; ++i) c[i] = v[i];
+    target_yaw = v[4];
+    target_pitch = v[5];
+    distance = v[6];
+  } else {
+    Fixation fx;
+    Corrections(plan, s, tau, f->head_yaw_deg, f->head_pitch_deg, c, &fx);
+    target_yaw = fx.from_midpoint.yaw_deg;
+    target_pitch = fx.from_midpoint.pitch_deg;
+    distance = fx.distance_m;
+  }
   const double eye_yaw = f->eye_yaw_deg;
   const double eye_pitch = f->eye_pitch_deg;
   f->left_eye_yaw_deg = eye_yaw + c[0] + 0.0;
@@ -537,9 +561,9 @@ void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
   f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
   f->gaze_pitch_deg = f->head_pitch_deg + f->eye_pitch_deg + 0.0;
   if (s.point) {
-    f->target_yaw_deg = fx.from_midpoint.yaw_deg + 0.0;
-    f->target_pitch_deg = fx.from_midpoint.pitch_deg + 0.0;
-    f->fixation_distance_m = fx.distance_m;
+    f->target_yaw_deg = target_yaw + 0.0;
+    f->target_pitch_deg = target_pitch + 0.0;
+    f->fixation_distance_m = distance;
   }
   // Landed once the vergence has too.
   if (tau >= saccade_end_s && tau < s.vergence_end_s &&

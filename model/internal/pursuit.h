@@ -20,8 +20,10 @@
 //    through a lag of its own, C1.
 // P and the head's part are integrated at planning time and stored as
 // knots every kPursuitKnotS (position and velocity, cubic Hermite between
-// them, so C1); the saccades as a sorted list. Both are searched by binary
-// search, so a frame costs O(log K) whatever the path's length.
+// them, so C1); the saccades as a sorted list, each knot naming the last
+// one started by its time. A frame finds its knot by division and its
+// saccade from the knot's; its key (for the target's direction) by binary
+// search: O(log K) whatever the path's length.
 
 #ifndef HEADEYE_MODEL_INTERNAL_PURSUIT_H_
 #define HEADEYE_MODEL_INTERNAL_PURSUIT_H_
@@ -72,6 +74,10 @@ struct PursuitKnot {
   double gv[2];  // Its velocity, deg/s.
   double h[2];   // The head's following part, degrees.
   double hv[2];
+  // The last catch-up saccade starting at or before the knot's time (-1:
+  // none). Saccades start more than a knot apart, so a frame finds its
+  // own from its knot's in one step.
+  int saccade;
 };
 
 struct CatchUpSaccade {
@@ -106,6 +112,11 @@ struct PursuitOffsets {
   bool in_saccade = false;
 };
 PursuitOffsets PursuitAt(const PursuitPlan& plan, double tau, bool rates);
+
+// PursuitAt's positions only, added to gaze[2] and head[2] (the same
+// bits); returns in_saccade. What a frame needs, without the rates.
+bool AddPursuitPositions(const PursuitPlan& plan, double tau, double gaze[2],
+                         double head[2]);
 
 // The target at tau: its direction from the onset's midpoint, and its
 // point (points only).
