@@ -551,9 +551,12 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
 }
 
 // Shift `s` at local time tau = t - onset_s: head, eye, gaze (yaw, pitch)
-// and phases into *f. Nothing else of *f is touched.
+// and phases into *f. Nothing else of *f is touched. GAZE_LOCKED: a
+// non-null free_eye receives the eye before the range's clamp (yaw, pitch),
+// which point targets clamp per eye after their corrections.
 void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
-                   const OculomotorRange& range, double tau, Frame* f) {
+                   const OculomotorRange& range, double tau, Frame* f,
+                   double* free_eye = nullptr) {
   if (mode == SynthesisMode::kNatural) {
     EvaluateNaturalShift(s, range, tau, f);
     return;
@@ -584,6 +587,10 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
     eye_pitch =
         s.start.eye_pitch_deg +
         (s.eye_saccade_pitch_deg * saccade.progress - head_pitch_change);
+    if (free_eye != nullptr) {
+      free_eye[0] = eye_yaw;
+      free_eye[1] = eye_pitch;
+    }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
   // + 0.0 turns a -0 into 0, as frame.cc does.
@@ -735,7 +742,11 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
   } else {
     cursor->shift = static_cast<size_t>(k);
     const ShiftPlan& s = plan.shifts[cursor->shift];
-    EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
+    const bool clamp_eyes =
+        plan.space.enabled && plan.script.mode == SynthesisMode::kGazeLocked;
+    double free_eye[2];
+    EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
+                  clamp_eyes ? free_eye : nullptr);
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
@@ -748,7 +759,9 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     }
     if (plan.space.enabled) {
       internal::ApplySpace(plan.space, plan.space.shifts[cursor->shift],
-                           t - s.onset_s, s.eye_saccade.end_s, f);
+                           t - s.onset_s, s.eye_saccade.end_s, f,
+                           clamp_eyes ? free_eye : nullptr,
+                           &plan.oculomotor_range);
       if (lids) {
         f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
       }

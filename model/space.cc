@@ -527,7 +527,8 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 }
 
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
-                double saccade_end_s, Frame* f) {
+                double saccade_end_s, Frame* f, const double* free_eye,
+                const OculomotorRange* range) {
   // SpaceCorrections' values, read without the Fixation in between.
   double c[4];
   double target_yaw, target_pitch, distance;
@@ -552,10 +553,21 @@ void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
   }
   const double eye_yaw = f->eye_yaw_deg;
   const double eye_pitch = f->eye_pitch_deg;
-  f->left_eye_yaw_deg = eye_yaw + c[0] + 0.0;
-  f->left_eye_pitch_deg = eye_pitch + c[1] + 0.0;
-  f->right_eye_yaw_deg = eye_yaw + c[2] + 0.0;
-  f->right_eye_pitch_deg = eye_pitch + c[3] + 0.0;
+  if (free_eye != nullptr) {
+    double ly = free_eye[0] + c[0], lp = free_eye[1] + c[1];
+    double ry = free_eye[0] + c[2], rp = free_eye[1] + c[3];
+    ClampToOculomotorRange(*range, &ly, &lp);
+    ClampToOculomotorRange(*range, &ry, &rp);
+    f->left_eye_yaw_deg = ly + 0.0;
+    f->left_eye_pitch_deg = lp + 0.0;
+    f->right_eye_yaw_deg = ry + 0.0;
+    f->right_eye_pitch_deg = rp + 0.0;
+  } else {
+    f->left_eye_yaw_deg = eye_yaw + c[0] + 0.0;
+    f->left_eye_pitch_deg = eye_pitch + c[1] + 0.0;
+    f->right_eye_yaw_deg = eye_yaw + c[2] + 0.0;
+    f->right_eye_pitch_deg = eye_pitch + c[3] + 0.0;
+  }
   f->eye_yaw_deg = (f->left_eye_yaw_deg + f->right_eye_yaw_deg) / 2 + 0.0;
   f->eye_pitch_deg = (f->left_eye_pitch_deg + f->right_eye_pitch_deg) / 2 + 0.0;
   f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;

@@ -165,6 +165,37 @@ TEST(PointsTest, EachEyeFixatesOnceLandedWhileTheHeadTurns) {
   }
 }
 
+// GAZE_LOCKED clamps each eye, not the uncorrected mean: a near point high
+// up, whose planned direction (from the midpoint at the onset) would put
+// the model's eye past the range while the corrected eyes are inside it,
+// is fixated once landed wherever both eyes are inside.
+bool Landing(const Frame& f) {
+  return f.eye_phase == EyePhase::kLatency ||
+         f.eye_phase == EyePhase::kSaccade;
+}
+
+TEST(PointsTest, GazeLockedClampsEachEye) {
+  const V3 p = {0.0, 0.3, 0.4};
+  GazeScript s = PointScript(SynthesisMode::kGazeLocked, p);
+  s.start = {-30.0, -10.0, 0.0, 0.0};
+  s.targets[0].yaw_deg = -20.0;
+  s.targets[0].pitch_deg = 5.0;
+  const internal::ScriptPlanData plan = ScriptDataOf(s);
+  std::vector<Frame> frames(plan.frame_count);
+  EvaluateScriptFrames(plan, 0, absl::MakeSpan(frames));
+  const Geometry g;
+  double worst = 0.0;
+  int checked = 0;
+  for (const Frame& f : frames) {
+    if (f.target_index != 1 || Landing(f) || !EyesInRange(f)) continue;
+    ++checked;
+    worst = std::max(
+        {worst, SightError(g, f, true, p), SightError(g, f, false, p)});
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_LT(worst, 0.05);
+}
+
 // The VOR's gain exceeds 1 for a near point: while the head turns, the eye
 // counter-rotates faster than the head (Viirre et al. 1986).
 TEST(PointsTest, ReflexGainAboveOneNear) {
