@@ -530,10 +530,18 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
 }
 
 void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
-                          double tau, Frame* f) {
+                          double tau, Frame* f, double* free_eye) {
   const NaturalPositions pos = NaturalPositionsAt(s, tau);
   double eye_yaw, eye_pitch;
   NaturalEye(s.natural, pos, range, &eye_yaw, &eye_pitch);
+  if (free_eye != nullptr) {
+    // The demand and the soft limit's widths, for each eye's own limit.
+    free_eye[0] = pos.gaze[0] - pos.head[0];
+    free_eye[1] = pos.gaze[1] - pos.head[1];
+    free_eye[2] = 1.0;
+    free_eye[3] = s.natural.width_full_deg;
+    free_eye[4] = WidthOf(s.natural, pos);
+  }
   f->head_yaw_deg = pos.head[0] + 0.0;
   f->eye_yaw_deg = eye_yaw + 0.0;
   f->gaze_yaw_deg = pos.head[0] + eye_yaw + 0.0;
@@ -551,14 +559,16 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
 }
 
 // Shift `s` at local time tau = t - onset_s: head, eye, gaze (yaw, pitch)
-// and phases into *f. Nothing else of *f is touched. GAZE_LOCKED: a
-// non-null free_eye receives the eye before the range's clamp (yaw, pitch),
-// which point targets clamp per eye after their corrections.
+// and phases into *f. Nothing else of *f is touched. A non-null free_eye
+// (5 values) receives the eye before the range's limit, for point targets
+// to limit each eye after its correction: yaw, pitch, then 0 for
+// GAZE_LOCKED's clamp, or 1 and the soft limit's full and current width for
+// NATURAL's.
 void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
                    const OculomotorRange& range, double tau, Frame* f,
                    double* free_eye = nullptr) {
   if (mode == SynthesisMode::kNatural) {
-    EvaluateNaturalShift(s, range, tau, f);
+    EvaluateNaturalShift(s, range, tau, f, free_eye);
     return;
   }
   const Located head_part = Locate(s.head_movement, tau);
@@ -590,6 +600,7 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
     if (free_eye != nullptr) {
       free_eye[0] = eye_yaw;
       free_eye[1] = eye_pitch;
+      free_eye[2] = 0.0;
     }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
@@ -743,8 +754,8 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     cursor->shift = static_cast<size_t>(k);
     const ShiftPlan& s = plan.shifts[cursor->shift];
     const bool clamp_eyes =
-        plan.space.enabled && plan.script.mode == SynthesisMode::kGazeLocked;
-    double free_eye[2];
+        plan.space.enabled && plan.script.mode != SynthesisMode::kPaper;
+    double free_eye[5];
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
                   clamp_eyes ? free_eye : nullptr);
     f->target_index = static_cast<uint32_t>(k);

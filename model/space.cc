@@ -556,8 +556,18 @@ void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
   if (free_eye != nullptr) {
     double ly = free_eye[0] + c[0], lp = free_eye[1] + c[1];
     double ry = free_eye[0] + c[2], rp = free_eye[1] + c[3];
-    ClampToOculomotorRange(*range, &ly, &lp);
-    ClampToOculomotorRange(*range, &ry, &rp);
+    if (free_eye[2] == 0.0) {
+      ClampToOculomotorRange(*range, &ly, &lp);
+      ClampToOculomotorRange(*range, &ry, &rp);
+    } else {
+      // NATURAL's C1 soft limit, as NaturalEye applies it to one eye.
+      if (!InsideSoftLimitBand(*range, free_eye[3], ly, lp)) {
+        SoftLimitToOculomotorRange(*range, free_eye[4], &ly, &lp);
+      }
+      if (!InsideSoftLimitBand(*range, free_eye[3], ry, rp)) {
+        SoftLimitToOculomotorRange(*range, free_eye[4], &ry, &rp);
+      }
+    }
     f->left_eye_yaw_deg = ly + 0.0;
     f->left_eye_pitch_deg = lp + 0.0;
     f->right_eye_yaw_deg = ry + 0.0;

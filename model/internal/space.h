@@ -204,10 +204,11 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 // are the model's cyclopean curves at local time tau: the per-eye fields,
 // the eye and gaze as their means, the target's direction and distance.
 // `saccade_end_s` is the shift's landing; the phase reads SACCADE until
-// the vergence has landed too. With `free_eye` (GAZE_LOCKED: the model's
-// eye before its clamp) each eye is its correction added to it, then
-// clamped to `range`, so the range bounds each eye rather than their
-// uncorrected mean.
+// the vergence has landed too. With `free_eye` (the model's eye before its
+// limit: yaw, pitch, then 0 for GAZE_LOCKED's clamp or 1 and the soft
+// limit's full and current widths for NATURAL's) each eye is its
+// correction added to it, then limited to `range` as the mode limits the
+// eye, so the range bounds each eye rather than their uncorrected mean.
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
                 double saccade_end_s, Frame* f, const double* free_eye,
                 const OculomotorRange* range);

@@ -122,13 +122,16 @@ const PointCase kPoints[] = {
 };
 
 // Whether both eyes are inside their range (the ellipse 50 by 40 deg of
-// the default tables), where landing is defined.
-bool EyesInRange(const Frame& f) {
+// the default tables), where landing is defined; in NATURAL inside the soft
+// limit's band (its inner edge at 0.9 of the range), where the limit
+// leaves the eye alone.
+bool EyesInRange(const Frame& f, SynthesisMode mode) {
+  const double inside = mode == SynthesisMode::kNatural ? 0.9 : 0.999;
   const auto radius = [](double yaw, double pitch) {
     return std::hypot(yaw / 50.0, pitch / 40.0);
   };
-  return radius(f.left_eye_yaw_deg, f.left_eye_pitch_deg) < 0.999 &&
-         radius(f.right_eye_yaw_deg, f.right_eye_pitch_deg) < 0.999;
+  return radius(f.left_eye_yaw_deg, f.left_eye_pitch_deg) < inside &&
+         radius(f.right_eye_yaw_deg, f.right_eye_pitch_deg) < inside;
 }
 
 // 4.1: from the landing on, each eye within 0.05 deg of the point, in every
@@ -151,7 +154,7 @@ TEST(PointsTest, EachEyeFixatesOnceLandedWhileTheHeadTurns) {
             f.eye_phase != EyePhase::kSaccade) {
           landed = true;
         }
-        if (!landed || !EyesInRange(f)) continue;
+        if (!landed || !EyesInRange(f, mode)) continue;
         ++checked;
         moving += f.head_phase == HeadPhase::kMovement;
         worst = std::max(
@@ -165,35 +168,48 @@ TEST(PointsTest, EachEyeFixatesOnceLandedWhileTheHeadTurns) {
   }
 }
 
-// GAZE_LOCKED clamps each eye, not the uncorrected mean: a near point high
-// up, whose planned direction (from the midpoint at the onset) would put
-// the model's eye past the range while the corrected eyes are inside it,
-// is fixated once landed wherever both eyes are inside.
+// Each eye is limited to the range on its own (GAZE_LOCKED's clamp,
+// NATURAL's soft limit), not the uncorrected mean: a near point high up,
+// whose planned direction (from the midpoint at the onset) would put the
+// model's eye past the range while the corrected eyes are inside it, is
+// fixated once landed wherever both eyes are inside.
 bool Landing(const Frame& f) {
-  return f.eye_phase == EyePhase::kLatency ||
-         f.eye_phase == EyePhase::kSaccade;
+  return f.eye_phase == EyePhase::kLatency || f.eye_phase == EyePhase::kSaccade;
 }
 
-TEST(PointsTest, GazeLockedClampsEachEye) {
+TEST(PointsTest, EachEyeLimitedOnItsOwn) {
   const V3 p = {0.0, 0.3, 0.4};
-  GazeScript s = PointScript(SynthesisMode::kGazeLocked, p);
-  s.start = {-30.0, -10.0, 0.0, 0.0};
-  s.targets[0].yaw_deg = -20.0;
-  s.targets[0].pitch_deg = 5.0;
-  const internal::ScriptPlanData plan = ScriptDataOf(s);
-  std::vector<Frame> frames(plan.frame_count);
-  EvaluateScriptFrames(plan, 0, absl::MakeSpan(frames));
-  const Geometry g;
-  double worst = 0.0;
-  int checked = 0;
-  for (const Frame& f : frames) {
-    if (f.target_index != 1 || Landing(f) || !EyesInRange(f)) continue;
-    ++checked;
-    worst = std::max(
-        {worst, SightError(g, f, true, p), SightError(g, f, false, p)});
+  for (SynthesisMode mode :
+       {SynthesisMode::kGazeLocked, SynthesisMode::kNatural}) {
+    GazeScript s = PointScript(mode, p);
+    s.start = {-30.0, -10.0, 0.0, 0.0};
+    s.targets[0].yaw_deg = -20.0;
+    s.targets[0].pitch_deg = 5.0;
+    const internal::ScriptPlanData plan = ScriptDataOf(s);
+    std::vector<Frame> frames(plan.frame_count);
+    EvaluateScriptFrames(plan, 0, absl::MakeSpan(frames));
+    const Geometry g;
+    // NATURAL's soft limit bends the eye inside its band, 0.1 of the range
+    // wide: fixation is exact inside the band's inner edge.
+    const double inside = mode == SynthesisMode::kNatural ? 0.9 : 0.999;
+    const auto radius = [](double yaw, double pitch) {
+      return std::hypot(yaw / 50.0, pitch / 40.0);
+    };
+    double worst = 0.0;
+    int checked = 0;
+    for (const Frame& f : frames) {
+      if (f.target_index != 1 || Landing(f)) continue;
+      if (radius(f.left_eye_yaw_deg, f.left_eye_pitch_deg) >= inside ||
+          radius(f.right_eye_yaw_deg, f.right_eye_pitch_deg) >= inside) {
+        continue;
+      }
+      ++checked;
+      worst = std::max(
+          {worst, SightError(g, f, true, p), SightError(g, f, false, p)});
+    }
+    EXPECT_GT(checked, 1000) << static_cast<int>(mode);
+    EXPECT_LT(worst, 0.05) << static_cast<int>(mode);
   }
-  EXPECT_GT(checked, 1000);
-  EXPECT_LT(worst, 0.05);
 }
 
 // The VOR's gain exceeds 1 for a near point: while the head turns, the eye
