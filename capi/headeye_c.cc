@@ -139,15 +139,14 @@ void ToC(const Frame& f, headeye_frame* out) {
   out->gaze_pitch_deg = f.gaze_pitch_deg;
   out->eyelid_closure = f.eyelid_closure;
   out->target_index = f.target_index;
-  // One eye in the model: both eyes take its angles.
-  out->left_eye_yaw_deg = f.eye_yaw_deg;
-  out->right_eye_yaw_deg = f.eye_yaw_deg;
-  out->left_eye_pitch_deg = f.eye_pitch_deg;
-  out->right_eye_pitch_deg = f.eye_pitch_deg;
-  out->target_yaw_deg = 0.0;
-  out->target_pitch_deg = 0.0;
-  out->fixation_distance_m = 0.0;
-  out->upper_lid_deg = 0.0;
+  out->left_eye_yaw_deg = f.left_eye_yaw_deg;
+  out->right_eye_yaw_deg = f.right_eye_yaw_deg;
+  out->left_eye_pitch_deg = f.left_eye_pitch_deg;
+  out->right_eye_pitch_deg = f.right_eye_pitch_deg;
+  out->target_yaw_deg = f.target_yaw_deg;
+  out->target_pitch_deg = f.target_pitch_deg;
+  out->fixation_distance_m = f.fixation_distance_m;
+  out->upper_lid_deg = f.upper_lid_deg;
 }
 
 // The clip `script_json` asks for, or an error message for the caller.

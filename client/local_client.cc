@@ -58,7 +58,7 @@ class LocalClient final : public Client {
 
 ChannelSet ChannelsOf(const ClipSource& source) {
   if (std::holds_alternative<GazeRequest>(source)) return ChannelSet{};
-  return ChannelSet{.pitch = true, .eyelid = true, .target = true};
+  return ScriptChannels(std::get<GazeScript>(source));
 }
 
 std::unique_ptr<Client> MakeLocalClient(const ModelTables& tables) {

@@ -6,6 +6,7 @@ add_library(headeye_export
   bvh_writer.cc
   frame_writer.cc
   gltf_writer.cc
+  named_rig.cc
 )
 add_library(headeye::export ALIAS headeye_export)
 set_target_properties(headeye_export PROPERTIES EXPORT_NAME export)

@@ -56,6 +56,17 @@ std::optional<GazeRequest> AsSingleShift(const GazeScript& script) {
 
 }  // namespace
 
+ChannelSet ScriptChannels(const GazeScript& script) {
+  ChannelSet channels{.pitch = true, .eyelid = true, .target = true};
+  for (const GazeTarget& target : script.targets) {
+    if (target.position.has_value() || !target.path.empty()) {
+      channels.eyes = channels.aim = true;
+    }
+  }
+  channels.upper_lid = script.life.lids_follow_gaze;
+  return channels;
+}
+
 GazeScript SingleShift(const GazeRequest& request) {
   GazeScript script;
   script.targets = {{0.0, request.angle_deg, 0.0, request.display_time_s}};
@@ -70,7 +81,7 @@ Clip::Clip(std::shared_ptr<const internal::ClipImpl> impl)
 absl::StatusOr<Clip> Clip::Make(const GazeScript& script,
                                 const ModelTables& tables) {
   auto impl = std::make_shared<internal::ClipImpl>();
-  impl->channels = {.pitch = true, .eyelid = true, .target = true};
+  impl->channels = ScriptChannels(script);
   impl->fps = script.fps;
   impl->mode = script.mode;
   if (const std::optional<GazeRequest> shift = AsSingleShift(script)) {

@@ -82,6 +82,17 @@ struct CliOptions {
   RemoteOptions remote;
   std::string format = "csv";  // --format, see FrameFormats().
   std::string out;             // --out; empty = standard output.
+  // The writers' options as typed (FrameOutputFrom checks them): --rig
+  // (a built-in name or a rig file, for gltf, glb, bvh, vrma),
+  // --neck-share, the four --arkit-*-deg ranges (arkit-csv), and
+  // --all-channels (every Frame field in csv and jsonl).
+  std::string rig;
+  std::optional<std::string> neck_share;
+  std::optional<std::string> arkit_out_deg;
+  std::optional<std::string> arkit_in_deg;
+  std::optional<std::string> arkit_up_deg;
+  std::optional<std::string> arkit_down_deg;
+  bool all_channels = false;
   // plot --compare-modes: draw GAZE_LOCKED, PAPER and NATURAL side by side
   // (--mode is then ignored).
   bool compare_modes = false;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <utility>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "common/atomic_file.h"
 #include "google/protobuf/util/json_util.h"
@@ -149,6 +150,82 @@ absl::Status StreamClip(Client& client, const ClipInput& clip,
              : ScriptError(streamed);
 }
 
+absl::StatusOr<FrameOutput> FrameOutputFrom(const CliOptions& options) {
+  FrameOutput output;
+  output.format = options.format;
+  output.out = options.out;
+  output.all_channels = options.all_channels;
+  const bool arkit = options.format == "arkit-csv";
+  const struct {
+    const char* flag;
+    const std::optional<std::string>* text;
+    double* value;
+  } ranges[] = {
+      {"--arkit-out-deg", &options.arkit_out_deg, &output.writer.arkit.out_deg},
+      {"--arkit-in-deg", &options.arkit_in_deg, &output.writer.arkit.in_deg},
+      {"--arkit-up-deg", &options.arkit_up_deg, &output.writer.arkit.up_deg},
+      {"--arkit-down-deg", &options.arkit_down_deg,
+       &output.writer.arkit.down_deg},
+  };
+  for (const auto& range : ranges) {
+    if (!range.text->has_value()) continue;
+    if (!arkit) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          range.flag, ": only with --format arkit-csv; got --format ",
+          options.format));
+    }
+    if (!absl::SimpleAtod(**range.text, range.value)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          range.flag, ": must be a finite number of degrees in (0, ",
+          exporter::kMaxArkitRangeDeg, "]; got '", **range.text, "'"));
+    }
+  }
+  if (absl::Status s = exporter::ValidateArkitRanges(output.writer.arkit);
+      !s.ok()) {
+    return s;
+  }
+  const bool rigged = exporter::TakesRig(options.format);
+  if (!options.rig.empty() || options.neck_share.has_value()) {
+    const char* flag = options.rig.empty() ? "--neck-share" : "--rig";
+    if (!rigged) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(flag,
+                       ": only with --format gltf, glb, bvh or vrma; "
+                       "got --format ",
+                       options.format));
+    }
+  }
+  if (!options.rig.empty()) {
+    absl::StatusOr<exporter::NamedRig> rig = exporter::LoadRig(options.rig);
+    if (!rig.ok()) return rig.status();
+    output.writer.rig = *std::move(rig);
+  }
+  if (options.neck_share.has_value()) {
+    double share = 0.0;
+    if (!absl::SimpleAtod(*options.neck_share, &share) ||
+        !(share >= 0.0 && share <= 1.0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--neck-share: must be a number in [0, 1]; got '",
+                       *options.neck_share, "'"));
+    }
+    if (!output.writer.rig.has_value()) {
+      absl::StatusOr<exporter::NamedRig> rig =
+          exporter::BuiltInRig(options.format == "vrma" ? "vrm" : "headeye");
+      if (!rig.ok()) return rig.status();
+      output.writer.rig = *std::move(rig);
+    }
+    if (share > 0.0 &&
+        !output.writer.rig->joint(exporter::RigJointId::kNeck).present) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--neck-share: the rig '", output.writer.rig->name,
+          "' has no neck to take a share; use --rig vrm, mixamo, metahuman "
+          "or a rig file with joints.neck"));
+    }
+    output.writer.rig->neck_share = share;
+  }
+  return output;
+}
+
 absl::Status WriteClip(const FrameOutput& output, Client& client,
                        const ClipInput& clip, std::ostream& stdout_stream) {
   if (exporter::IsBinaryFormat(output.format) && output.out.empty()) {
@@ -164,12 +241,14 @@ absl::Status WriteClip(const FrameOutput& output, Client& client,
     out = *opened;
   }
   absl::StatusOr<std::unique_ptr<exporter::FrameWriter>> writer =
-      exporter::MakeFrameWriter(output.format, out);
+      exporter::MakeFrameWriter(output.format, out, output.writer);
   if (!writer.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("--format: ", writer.status().message()));
   }
-  if (absl::Status s = (*writer)->Begin(clip.info); !s.ok()) return s;
+  exporter::ClipInfo info = clip.info;
+  if (output.all_channels) info.channels = ChannelSet::All();
+  if (absl::Status s = (*writer)->Begin(info); !s.ok()) return s;
   if (absl::Status s = StreamClip(
           client, clip,
           [&writer](const Frame& frame) { return (*writer)->Write(frame); });

@@ -81,9 +81,17 @@ absl::Status StreamClip(Client& client, const ClipInput& clip,
 
 // Where a clip's frames go.
 struct FrameOutput {
-  std::string format = "csv";  // exporter::FrameFormats().
-  std::string out;             // A file (written atomically); "" = stdout.
+  std::string format = "csv";      // exporter::FrameFormats().
+  std::string out;                 // A file (written atomically); "" = stdout.
+  exporter::WriterOptions writer;  // Rig, ARKit ranges.
+  bool all_channels = false;       // Every Frame field (ChannelSet::All()).
 };
+
+// The FrameOutput of `options` (--format, --out, --rig, --neck-share,
+// --arkit-*-deg, --all-channels). INVALID_ARGUMENT naming the flag for a
+// value out of range, a rig file that does not parse (its field path), or
+// a flag the format does not take; NOT_FOUND for a rig file not read.
+absl::StatusOr<FrameOutput> FrameOutputFrom(const CliOptions& options);
 
 // Streams `clip` into a writer for output.format, to output.out (renamed
 // into place only when complete) or `stdout_stream`.

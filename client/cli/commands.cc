@@ -51,31 +51,42 @@ std::vector<const char*> WithBackEnd(std::vector<const char*> flags) {
   return flags;
 }
 
+// `flags` and those of every command that writes frames (FrameOutputFrom).
+std::vector<const char*> WithOutput(std::vector<const char*> flags) {
+  flags.insert(flags.end(),
+               {"--format", "--out", "--all-channels", "--rig", "--neck-share",
+                "--arkit-out-deg", "--arkit-in-deg", "--arkit-up-deg",
+                "--arkit-down-deg"});
+  return flags;
+}
+
 }  // namespace
 
 const std::vector<Command>& Commands() {
   static const auto* const kCommands = new std::vector<Command>{
       {"synth",
        "--angle DEG --display-time S --fps HZ [--mode M] [--blinks]\n"
-       "[--seed N] [--start-frame K] [--format F] [--out FILE]",
-       "write one gaze shift's frames (glb needs --out); --blinks makes it\n"
-       "the one-target script with blinks (and the script's columns)",
-       WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
-                    "--start-frame", "--blinks", "--seed", "--format",
-                    "--out"}),
+       "[--seed N] [--start-frame K] [--format F] [--out FILE]\n"
+       "[--all-channels] [--rig R] [--neck-share S] [--arkit-*-deg D]",
+       "write one gaze shift's frames (glb and vrma need --out); --blinks\n"
+       "makes it the one-target script with blinks (and the script's\n"
+       "columns)",
+       WithBackEnd(WithOutput({"--angle", "--display-time", "--fps", "--mode",
+                               "--start-frame", "--blinks", "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
        }},
       {"script",
        "FILE.json|- [--mode M] [--blinks] [--seed N] [--start-frame K]\n"
-       "[--format F] [--out FILE]",
+       "[--format F] [--out FILE] [--all-channels] [--rig R]\n"
+       "[--neck-share S] [--arkit-*-deg D]",
        "write a gaze script's frames: proto3 JSON of headeye.v1.GazeScript\n"
        "(targets with onset_s, yaw_deg, pitch_deg, display_time_s; start\n"
        "pose; fps; mode; end_time_s; blinks; seed), read strictly (no\n"
        "trailing commas, single quotes or fields given twice); see\n"
        "examples/scripts/",
-       WithBackEnd({"--mode", "--start-frame", "--blinks", "--seed", "--format",
-                    "--out"}),
+       WithBackEnd(
+           WithOutput({"--mode", "--start-frame", "--blinks", "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
        },

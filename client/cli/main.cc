@@ -57,10 +57,38 @@ ABSL_FLAG(std::optional<std::string>, start_frame, std::nullopt,
 ABSL_FLAG(std::string, format, "csv",
           "Output format: csv (header index,time_s,head_yaw_deg,eye_yaw_deg,"
           "gaze_yaw_deg,eye_phase,head_phase), jsonl (one JSON object per "
-          "frame; numbers in shortest round-trip form), gltf (glTF 2.0 JSON, "
-          "buffer embedded), glb (binary glTF; needs --out) or bvh (Biovision "
-          "hierarchy, centimetres). glTF/BVH: nodes head, leftEye, rightEye, "
-          "Y up, facing +Z, yaw about +Y; see docs/export.md.");
+          "frame; numbers in shortest round-trip form), arkit-csv (ARKit's 14 "
+          "eye blendshape weights and the head's angles per frame), gltf "
+          "(glTF 2.0 JSON, buffer embedded), glb (binary glTF; needs --out), "
+          "bvh (Biovision hierarchy, centimetres) or vrma (VRM Animation; "
+          "needs --out). glTF/BVH: nodes head, leftEye, rightEye, Y up, "
+          "facing +Z, yaw about +Y (--rig renames and re-rests them); see "
+          "docs/export.md.");
+ABSL_FLAG(bool, all_channels, false,
+          "synth, script: csv and jsonl carry every frame field (the per-eye "
+          "angles, the target's direction and distance, upper_lid_deg), not "
+          "only the clip's own channels.");
+ABSL_FLAG(std::string, rig, "",
+          "synth, script with --format gltf, glb, bvh or vrma: the rig the "
+          "file is for: headeye (the default for gltf, glb, bvh), vrm (the "
+          "default for vrma), mixamo, metahuman, or a rig file FILE.json "
+          "(bone names, rest rotations, parents, neck share; "
+          "docs/export.md). Rotations are written as rest * delta.");
+ABSL_FLAG(std::optional<std::string>, neck_share, std::nullopt,
+          "With --rig: the share of the head's rotation the rig's neck bone "
+          "takes, [0, 1]; overrides the rig's own (0 for the built-in rigs).");
+ABSL_FLAG(std::optional<std::string>, arkit_out_deg, std::nullopt,
+          "arkit-csv: the eye yaw away from the nose at which eyeLookOut "
+          "reaches 1, degrees, (0, 90]; default 45.");
+ABSL_FLAG(std::optional<std::string>, arkit_in_deg, std::nullopt,
+          "arkit-csv: the eye yaw toward the nose at which eyeLookIn reaches "
+          "1, degrees, (0, 90]; default 45.");
+ABSL_FLAG(std::optional<std::string>, arkit_up_deg, std::nullopt,
+          "arkit-csv: the eye pitch up at which eyeLookUp reaches 1 (and the "
+          "lid lift at which eyeWide does), degrees, (0, 90]; default 30.");
+ABSL_FLAG(std::optional<std::string>, arkit_down_deg, std::nullopt,
+          "arkit-csv: the eye pitch down at which eyeLookDown reaches 1, "
+          "degrees, (0, 90]; default 45.");
 ABSL_FLAG(std::string, out, "",
           "Output file; written under a temporary name and renamed when "
           "complete. Empty: standard output. calibrate: the model file to "
@@ -465,6 +493,13 @@ int main(int argc, char** argv) {
   options.remote.tls_key = absl::GetFlag(FLAGS_tls_key);
   options.format = absl::GetFlag(FLAGS_format);
   options.out = absl::GetFlag(FLAGS_out);
+  options.all_channels = absl::GetFlag(FLAGS_all_channels);
+  options.rig = absl::GetFlag(FLAGS_rig);
+  options.neck_share = absl::GetFlag(FLAGS_neck_share);
+  options.arkit_out_deg = absl::GetFlag(FLAGS_arkit_out_deg);
+  options.arkit_in_deg = absl::GetFlag(FLAGS_arkit_in_deg);
+  options.arkit_up_deg = absl::GetFlag(FLAGS_arkit_up_deg);
+  options.arkit_down_deg = absl::GetFlag(FLAGS_arkit_down_deg);
   options.compare_modes = absl::GetFlag(FLAGS_compare_modes);
   options.velocity = absl::GetFlag(FLAGS_velocity);
   options.model = absl::GetFlag(FLAGS_model);

@@ -281,14 +281,14 @@ int32_t ProtoNumber(HeadPhase phase) {
       {"eye_pitch_deg", c.eye_pitch_deg, f.eye_pitch_deg},
       {"gaze_pitch_deg", c.gaze_pitch_deg, f.gaze_pitch_deg},
       {"eyelid_closure", c.eyelid_closure, f.eyelid_closure},
-      {"left_eye_yaw_deg", c.left_eye_yaw_deg, f.eye_yaw_deg},
-      {"right_eye_yaw_deg", c.right_eye_yaw_deg, f.eye_yaw_deg},
-      {"left_eye_pitch_deg", c.left_eye_pitch_deg, f.eye_pitch_deg},
-      {"right_eye_pitch_deg", c.right_eye_pitch_deg, f.eye_pitch_deg},
-      {"target_yaw_deg", c.target_yaw_deg, 0.0},
-      {"target_pitch_deg", c.target_pitch_deg, 0.0},
-      {"fixation_distance_m", c.fixation_distance_m, 0.0},
-      {"upper_lid_deg", c.upper_lid_deg, 0.0},
+      {"left_eye_yaw_deg", c.left_eye_yaw_deg, f.left_eye_yaw_deg},
+      {"right_eye_yaw_deg", c.right_eye_yaw_deg, f.right_eye_yaw_deg},
+      {"left_eye_pitch_deg", c.left_eye_pitch_deg, f.left_eye_pitch_deg},
+      {"right_eye_pitch_deg", c.right_eye_pitch_deg, f.right_eye_pitch_deg},
+      {"target_yaw_deg", c.target_yaw_deg, f.target_yaw_deg},
+      {"target_pitch_deg", c.target_pitch_deg, f.target_pitch_deg},
+      {"fixation_distance_m", c.fixation_distance_m, f.fixation_distance_m},
+      {"upper_lid_deg", c.upper_lid_deg, f.upper_lid_deg},
   };
   for (const auto& d : doubles) {
     if (Bits(d.c) != Bits(d.f)) {

@@ -583,18 +583,20 @@ TEST(ScriptClipTest, BvhCarriesPitchInXAndTheLidsAsJoints) {
   }
 }
 
-TEST(ExportFormatsTest, AreListedAndOnlyGlbIsBinary) {
+TEST(ExportFormatsTest, AreListedAndOnlyGlbAndVrmaAreBinary) {
   EXPECT_THAT(exporter::FrameFormats(),
-              ::testing::ElementsAre("csv", "jsonl", "gltf", "glb", "bvh"));
+              ::testing::ElementsAre("csv", "jsonl", "arkit-csv", "gltf", "glb",
+                                     "bvh", "vrma"));
   EXPECT_TRUE(exporter::IsBinaryFormat("glb"));
-  for (const char* text : {"csv", "jsonl", "gltf", "bvh"}) {
+  EXPECT_TRUE(exporter::IsBinaryFormat("vrma"));
+  for (const char* text : {"csv", "jsonl", "arkit-csv", "gltf", "bvh"}) {
     EXPECT_FALSE(exporter::IsBinaryFormat(text)) << text;
   }
   std::ostringstream out;
   const auto unknown = exporter::MakeFrameWriter("fbx", &out);
   EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(unknown.status().message()),
-              HasSubstr("csv, jsonl, gltf, glb, bvh"));
+              HasSubstr("csv, jsonl, arkit-csv, gltf, glb, bvh, vrma"));
 }
 
 // A back end that forwards to the in-process model and counts the calls,

@@ -3,6 +3,8 @@
 
 #include "client/cli/commands/script_command.h"
 
+#include <utility>
+
 namespace headeye::cli {
 
 absl::StatusOr<ScriptOptions> ScriptOptionsFrom(const CliOptions& options,
@@ -13,8 +15,9 @@ absl::StatusOr<ScriptOptions> ScriptOptionsFrom(const CliOptions& options,
   script.path = options.script_path;
   script.overrides = *overrides;
   script.model = model;
-  script.output.format = options.format;
-  script.output.out = options.out;
+  absl::StatusOr<FrameOutput> output = FrameOutputFrom(options);
+  if (!output.ok()) return output.status();
+  script.output = *std::move(output);
   return script;
 }
 

@@ -3,6 +3,8 @@
 
 #include "client/cli/commands/synth_command.h"
 
+#include <utility>
+
 namespace headeye::cli {
 
 absl::StatusOr<SynthOptions> SynthOptionsFrom(const CliOptions& options,
@@ -16,8 +18,9 @@ absl::StatusOr<SynthOptions> SynthOptionsFrom(const CliOptions& options,
           ? ScriptClip(ScriptForRequest(*request, options.seed.value_or(0)),
                        options.request.start_frame)
           : ShiftClip(*request, options.request.start_frame);
-  synth.output.format = options.format;
-  synth.output.out = options.out;
+  absl::StatusOr<FrameOutput> output = FrameOutputFrom(options);
+  if (!output.ok()) return output.status();
+  synth.output = *std::move(output);
   return synth;
 }
 

@@ -69,17 +69,18 @@ typedef struct headeye_frame {
   /* The script target this frame's shift is going to, [0, targets); 0
    * before the first onset. */
   uint32_t target_index;
-  /* Per-eye angles. The model has one cyclopean eye today, so each of these
-   * equals eye_yaw_deg or eye_pitch_deg; a model with vergence will fill
-   * them apart without changing this layout. */
+  /* Each eye relative to the head, degrees, signed as eye_yaw_deg and
+   * eye_pitch_deg (which are their means); equal to them for targets at
+   * infinity, apart for near points (vergence). */
   double left_eye_yaw_deg;
   double right_eye_yaw_deg;
   double left_eye_pitch_deg;
   double right_eye_pitch_deg;
-  /* Not produced by the model yet: always 0. They are the target's
-   * direction relative to the body (degrees), the distance of the fixation
-   * point (metres) and the upper lid's rotation (degrees); read the script's
-   * targets[target_index] for the direction meanwhile. */
+  /* The current target's direction in the body frame seen from the eye
+   * midpoint (degrees, 0 before the first onset), the distance from the eye
+   * midpoint to it (metres, 0 = at infinity) and the upper lids'
+   * gaze-following rotation (degrees, + up; 0 unless the script's
+   * life.lids_follow_gaze; eyelid_closure stays the blink). */
   double target_yaw_deg;
   double target_pitch_deg;
   double fixation_distance_m;

@@ -14,6 +14,7 @@
 #include <ostream>
 
 #include "headeye/export/frame_writer.h"
+#include "headeye/export/named_rig.h"
 
 namespace headeye::exporter {
 
@@ -28,6 +29,12 @@ inline constexpr int kBvhDecimals = 6;
 // Finish fails with FAILED_PRECONDITION for an empty clip and DATA_LOSS
 // when the stream fails.
 std::unique_ptr<FrameWriter> MakeBvhWriter(std::ostream* out);
+// The same for `rig`: its bone names and offsets; the root is its neck when
+// it takes a share of the head's rotation, else its head. Each joint's
+// channels are the Y X Z Euler angles of rest * delta (the delta's own
+// yaw, -pitch, 0 for an identity rest).
+std::unique_ptr<FrameWriter> MakeBvhWriter(std::ostream* out,
+                                           const NamedRig& rig);
 
 }  // namespace headeye::exporter
 

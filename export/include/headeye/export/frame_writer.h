@@ -8,6 +8,7 @@
 #ifndef HEADEYE_EXPORT_FRAME_WRITER_H_
 #define HEADEYE_EXPORT_FRAME_WRITER_H_
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "headeye/export/named_rig.h"
 #include "headeye/model/clip.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/request.h"
@@ -75,6 +77,30 @@ class FrameWriter {
   virtual absl::Status Finish() = 0;
 };
 
+// The ARKit blendshape export's ranges (arkit-csv): the eye angle, degrees,
+// at which each look weight reaches 1. The defaults are near the human
+// oculomotor range (docs/export.md gives the sources).
+struct ArkitRanges {
+  double out_deg = 45.0;   // --arkit-out-deg: abduction (away from the nose).
+  double in_deg = 45.0;    // --arkit-in-deg: adduction (toward the nose).
+  double up_deg = 30.0;    // --arkit-up-deg: elevation (and the lids' lift).
+  double down_deg = 45.0;  // --arkit-down-deg: depression.
+};
+// The ranges' bounds, degrees: each in (0, kMaxArkitRangeDeg].
+inline constexpr double kMaxArkitRangeDeg = 90.0;
+
+// INVALID_ARGUMENT, naming the flag (--arkit-out-deg ...) and the range,
+// unless every range is finite and in (0, 90].
+absl::Status ValidateArkitRanges(const ArkitRanges& ranges);
+
+// What the formats need beyond the clip.
+struct WriterOptions {
+  ArkitRanges arkit;
+  // The rig of glTF, GLB, BVH and VRMA; unset = the format's own (headeye
+  // for glTF, GLB and BVH, vrm for VRMA). Other formats ignore it.
+  std::optional<NamedRig> rig;
+};
+
 // The formats MakeFrameWriter knows, in the order --help lists them.
 const std::vector<std::string>& FrameFormats();
 
@@ -84,7 +110,11 @@ bool IsBinaryFormat(std::string_view format);
 // A writer for `format` ("csv", "jsonl", ...) onto `out`, which must outlive
 // it. INVALID_ARGUMENT naming the known formats for any other name.
 absl::StatusOr<std::unique_ptr<FrameWriter>> MakeFrameWriter(
-    std::string_view format, std::ostream* out);
+    std::string_view format, std::ostream* out,
+    const WriterOptions& options = {});
+
+// Whether `format` takes --rig (gltf, glb, bvh, vrma).
+bool TakesRig(std::string_view format);
 
 // One CSV line for `frame` (without the newline): index, time_s, the three
 // yaws in shortest round-trip form, then the phase names; then, as
@@ -99,8 +129,24 @@ inline constexpr char kCsvHeader[] =
 // eyelid's one and the target's one.
 inline constexpr char kCsvScriptColumns[] =
     "head_pitch_deg,eye_pitch_deg,gaze_pitch_deg,eyelid_closure,target_index";
+// The columns the eyes, aim and upper-lid channels append, in this order,
+// after the script's (and the JSONL keys likewise).
+inline constexpr char kCsvEyeColumns[] =
+    "left_eye_yaw_deg,right_eye_yaw_deg,left_eye_pitch_deg,right_eye_pitch_deg";
+inline constexpr char kCsvAimColumns[] =
+    "target_yaw_deg,target_pitch_deg,fixation_distance_m";
+inline constexpr char kCsvUpperLidColumn[] = "upper_lid_deg";
 // The CSV header for `channels`: kCsvHeader, then each channel's columns.
 std::string CsvHeader(ChannelSet channels);
+
+// arkit-csv (docs/export.md): the header, and one row for `frame` (without
+// the newline): time_s, the 14 eye weights, headYaw, headPitch, headRoll.
+std::string ArkitCsvHeader();
+void AppendArkitRow(const Frame& frame, const ArkitRanges& ranges,
+                    std::string* out);
+// The 14 eye weights of `frame` in the header's order, each in [0, 1].
+std::array<double, 14> ArkitEyeWeights(const Frame& frame,
+                                       const ArkitRanges& ranges);
 
 }  // namespace headeye::exporter
 

@@ -14,6 +14,7 @@
 #include <ostream>
 
 #include "headeye/export/frame_writer.h"
+#include "headeye/export/named_rig.h"
 
 namespace headeye::exporter {
 
@@ -29,6 +30,23 @@ enum class GltfContainer {
 // empty clip and DATA_LOSS when the stream fails.
 std::unique_ptr<FrameWriter> MakeGltfWriter(GltfContainer container,
                                             std::ostream* out);
+// The same for `rig`: its bones' names, rest rotations (node rotations)
+// and offsets, each animated rotation rest * delta, the neck carrying
+// rig.neck_share of the head's rotation when it is in the rig; lid joints
+// only where the rig has them.
+std::unique_ptr<FrameWriter> MakeGltfWriter(GltfContainer container,
+                                            std::ostream* out,
+                                            const NamedRig& rig);
+
+// VRM Animation (.vrma): a GLB with the VRMC_vrm_animation extension
+// (specVersion "1.0"), VRM 1.0's axes (Y up, facing +Z, the character's
+// left +X): humanoid bones hips (still, at the file's root), neck (when
+// rig.neck_share > 0), head, leftEye and rightEye, each with a rotation
+// track, and the preset expression blink (eyelid_closure) as its node's
+// translation x. `rig` gives the node names, offsets and the neck share;
+// the humanoid names are VRM's whatever the bones are called.
+std::unique_ptr<FrameWriter> MakeVrmaWriter(std::ostream* out,
+                                            const NamedRig& rig);
 
 }  // namespace headeye::exporter
 

@@ -39,18 +39,40 @@ namespace headeye {
 // (Clip::MakeShift) is horizontal, has no blinks and one target, so its
 // files keep the seven channels of the first contract; every script
 // carries the pitch, eyelid and target channels whatever their values, so
-// a script's files always have the same columns.
+// a script's files always have the same columns. The per-eye, aim and
+// upper-lid channels are carried by the scripts that make them differ from
+// their defaults (ScriptChannels), or when a caller asks (All()); without
+// them a file is what it was before those fields existed.
 struct ChannelSet {
-  bool pitch = false;   // head_pitch_deg, eye_pitch_deg, gaze_pitch_deg.
-  bool eyelid = false;  // eyelid_closure.
-  bool target = false;  // target_index.
+  bool pitch = false;      // head_pitch_deg, eye_pitch_deg, gaze_pitch_deg.
+  bool eyelid = false;     // eyelid_closure.
+  bool target = false;     // target_index.
+  bool eyes = false;       // left/right_eye_yaw_deg, left/right_eye_pitch_deg.
+  bool aim = false;        // target_yaw_deg, target_pitch_deg,
+                           // fixation_distance_m.
+  bool upper_lid = false;  // upper_lid_deg.
 
+  // Every channel: every Frame field in the outputs.
+  static ChannelSet All() {
+    return {.pitch = true,
+            .eyelid = true,
+            .target = true,
+            .eyes = true,
+            .aim = true,
+            .upper_lid = true};
+  }
   // Any of the script's channels.
   bool script() const { return pitch || eyelid || target; }
   friend bool operator==(const ChannelSet& a, const ChannelSet& b) {
-    return a.pitch == b.pitch && a.eyelid == b.eyelid && a.target == b.target;
+    return a.pitch == b.pitch && a.eyelid == b.eyelid && a.target == b.target &&
+           a.eyes == b.eyes && a.aim == b.aim && a.upper_lid == b.upper_lid;
   }
 };
+
+// The channels of `script`'s clip: pitch, eyelid and target always; eyes
+// and aim when a target is a point or a path (the eyes then differ, and
+// the target moves); upper_lid with life.lids_follow_gaze.
+ChannelSet ScriptChannels(const GazeScript& script);
 
 namespace internal {
 struct ClipImpl;
