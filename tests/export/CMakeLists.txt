@@ -4,7 +4,7 @@
 # Blender where it is installed (skipped if not), and the same files made
 # through a real headeye-server.
 find_package(nlohmann_json REQUIRED)
-foreach(suite writers consumers)
+foreach(suite writers consumers rigs)
   headeye_test(export_${suite}_test LABEL export SOURCES ${suite}_test.cc
     LIBS headeye_cli headeye::export headeye::plot nlohmann_json::nlohmann_json PkgConfig::CAIRO
     TIMEOUT 120
