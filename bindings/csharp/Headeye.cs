@@ -47,10 +47,11 @@ namespace Headeye
     /// One frame, field for field the C API's headeye_frame (and
     /// headeye.v1.HeadEyeFrame): the same names and units. Degrees, yaw +
     /// to the character's left, pitch + up; head relative to the body, eye
-    /// relative to the head. The per-eye angles equal eye_yaw_deg and
-    /// eye_pitch_deg (the model has one eye today); target_yaw_deg,
-    /// target_pitch_deg, fixation_distance_m and upper_lid_deg are 0 until
-    /// the model provides them.
+    /// relative to the head. Each eye's angles (eye_yaw_deg and
+    /// eye_pitch_deg are their means; they differ for near points), the
+    /// current target's direction from the eye midpoint and its distance
+    /// (0 = at infinity), and upper_lid_deg, the lids' gaze-following lift
+    /// (0 unless the script's life.lids_follow_gaze).
     /// </summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct Frame

@@ -82,6 +82,10 @@ public static class HeadeyeTest
 
             string[] lines = File.ReadAllLines(args[1]);
             string[] header = lines[0].Split(',');
+            // Every frame field is compared: the CLI wrote them all.
+            foreach (string field in new[] { "left_eye_yaw_deg", "right_eye_pitch_deg", "target_yaw_deg",
+                                             "fixation_distance_m", "upper_lid_deg" })
+                if (Array.IndexOf(header, field) < 0) return Fail(args[1] + " has no column " + field);
             uint n = clip.FrameCount;
             if (lines.Length - 1 != n)
                 return Fail("the clip has " + n + " frames, the CLI " + (lines.Length - 1));
@@ -129,12 +133,6 @@ public static class HeadeyeTest
                         return Fail("frame " + i + " " + name + " " + got_value.ToString("R") +
                                     " != CLI " + row[c]);
                 }
-                if (f.left_eye_yaw_deg != f.eye_yaw_deg || f.right_eye_yaw_deg != f.eye_yaw_deg ||
-                    f.left_eye_pitch_deg != f.eye_pitch_deg || f.right_eye_pitch_deg != f.eye_pitch_deg)
-                    return Fail("frame " + i + ": the per-eye angles differ from the eye's");
-                if (f.target_yaw_deg != 0 || f.target_pitch_deg != 0 ||
-                    f.fixation_distance_m != 0 || f.upper_lid_deg != 0)
-                    return Fail("frame " + i + ": a field the model does not provide is not 0");
             }
             Console.WriteLine("HeadeyeTest: " + n + " frames, " + compared + " values equal the CLI's to " +
                               kTolerance + " (" + exact + " exactly; worst " + worst + ")");

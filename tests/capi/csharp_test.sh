@@ -6,7 +6,8 @@
 # Compiles bindings/csharp/Headeye.cs with tests/capi/HeadeyeTest.cs (mcs,
 # warnings as errors) and runs it under mono, with libheadeye_c found in
 # LIBDIR through LD_LIBRARY_PATH as DllImport("headeye_c") looks it up,
-# against the frames the CLI (HEADEYE) writes for the same scripts: three
+# against the frames the CLI (HEADEYE) writes for the same scripts (every
+# field, --all-channels, so the per-eye, target and lid fields too): three
 # scripts in the three modes, and one with a model file of its own (the
 # paper's tables with a narrower oculomotor range). Exits non-zero, saying
 # which case failed, if any does.
@@ -28,7 +29,7 @@ grep -q '"oculomotor_range_deg": 35' "$work/narrow.json" ||
 run() {
   local name=$1 script=$2 model=${3:-}
   echo "csharp_test: $name"
-  "$headeye" script "$script" --local --format csv ${model:+--model "$model"} \
+  "$headeye" script "$script" --local --format csv --all-channels ${model:+--model "$model"} \
     >"$work/$name.csv"
   LD_LIBRARY_PATH="$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     "$mono" --debug "$work/HeadeyeTest.exe" "$script" "$work/$name.csv" ${model:+"$model"} ||

@@ -32,12 +32,12 @@ inline constexpr char kRightEyeJoint[] = "rightEye";
 inline constexpr char kLeftUpperLidJoint[] = "leftUpperLid";
 inline constexpr char kRightUpperLidJoint[] = "rightUpperLid";
 
-// A lid joint's rotation is eyelid_closure * kLidClosedDeg degrees about
-// +X: a rotation by +a about +X turns +Z towards -Y, so the lid swings down
-// over the eye, 0 at rest (open) and kLidClosedDeg at closure 1. The
-// closure reads back exactly as the angle / kLidClosedDeg. The lid's
-// pitch-following rest place is the rig's (behaviour-spec section 3): the
-// channel carries the blink only.
+// A lid joint's rotation is eyelid_closure * kLidClosedDeg - upper_lid_deg
+// degrees about +X: a rotation by +a about +X turns +Z towards -Y, so the
+// lid swings down over the eye, 0 at rest (open, level) and kLidClosedDeg
+// at closure 1; upper_lid_deg (+ up, the lids following the eyes' pitch,
+// carried with the upper-lid channel) lifts it. Without that channel the
+// closure reads back exactly as the angle / kLidClosedDeg.
 inline constexpr double kLidClosedDeg = 60.0;
 // BVH end site of a lid joint: the lid's edge, in front of the eyeball.
 inline constexpr double kLidEndSiteM[3] = {0.0, 0.0, 0.014};
