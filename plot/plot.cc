@@ -326,19 +326,24 @@ void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotClip& c,
                           : right;
     const double level = pitch_row ? targets[k].pitch_deg : targets[k].yaw_deg;
     SetColour(cr, kTargetColour);
-    cairo_set_line_width(cr, 1.5);
-    cairo_set_dash(cr, dashes, 2, 0);
-    cairo_move_to(cr, marks ? x0 : g.left_px, g.YForYaw(level));
-    cairo_line_to(cr, x1, g.YForYaw(level));
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
+    if (!targets[k].in_space) {
+      cairo_set_line_width(cr, 1.5);
+      cairo_set_dash(cr, dashes, 2, 0);
+      cairo_move_to(cr, marks ? x0 : g.left_px, g.YForYaw(level));
+      cairo_line_to(cr, x1, g.YForYaw(level));
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
     if (!marks) continue;
     const double x = std::round(g.XForTime(targets[k].onset_s)) + 0.5;
     cairo_set_line_width(cr, 1.5);
     cairo_move_to(cr, x, g.top_px);
     cairo_line_to(cr, x, g.top_px + kOnsetTickPx);
     cairo_stroke(cr);
-    if (!pitch_row) {
+    if (!pitch_row && targets[k].in_space) {
+      DrawText(cr, absl::StrCat(k + 1, ": track"), x + 3,
+               g.top_px + kOnsetTickPx + 2, 10);
+    } else if (!pitch_row) {
       std::string text =
           absl::StrCat(k + 1, ": ", FormatShortest(targets[k].yaw_deg));
       if (with_pitch) {
@@ -348,6 +353,8 @@ void DrawTargets(cairo_t* cr, const PanelGeometry& g, const PlotClip& c,
     }
   }
 }
+
+bool HasTrack(const PlotClip& c);
 
 bool HasPitch(const PlotClip& c) {
   for (const Frame& f : c.frames) {
@@ -359,7 +366,95 @@ bool HasPitch(const PlotClip& c) {
   for (const PlotTarget& t : c.description.targets) {
     if (t.pitch_deg != 0) return true;
   }
+  for (const Frame& f : c.frames) {
+    if (f.upper_lid_deg != 0) return true;
+    if (f.left_eye_pitch_deg != f.right_eye_pitch_deg) return true;
+  }
+  if (HasTrack(c)) {
+    for (const Frame& f : c.frames) {
+      if (f.target_pitch_deg != 0) return true;
+    }
+  }
   return false;
+}
+
+// Whether the clip has a target in space, whose track is drawn.
+bool HasTrack(const PlotClip& c) {
+  for (const PlotTarget& t : c.description.targets) {
+    if (t.in_space) return true;
+  }
+  return false;
+}
+
+// Whether the eyes' yaws (or pitches) differ in some frame.
+bool EyesApart(const PlotClip& c, bool pitch) {
+  for (const Frame& f : c.frames) {
+    if (pitch ? f.left_eye_pitch_deg != f.right_eye_pitch_deg
+              : f.left_eye_yaw_deg != f.right_eye_yaw_deg) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool HasUpperLid(const PlotClip& c) {
+  for (const Frame& f : c.frames) {
+    if (f.upper_lid_deg != 0) return true;
+  }
+  return false;
+}
+
+// The frames' target direction, drawn dotted from the first onset on (the
+// direction is 0 before it).
+void DrawTrack(cairo_t* cr, const PanelGeometry& g, const PlotClip& c,
+               double Frame::*member) {
+  std::vector<Frame> frames;
+  std::vector<double> values;
+  const double onset = c.description.targets.empty()
+                           ? 0.0
+                           : c.description.targets.front().onset_s;
+  for (const Frame& f : c.frames) {
+    if (f.time_s < onset) continue;
+    frames.push_back(f);
+    values.push_back(f.*member);
+  }
+  if (frames.empty()) return;
+  SetColour(cr, kTrackColour);
+  cairo_set_line_width(cr, 1.5);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  const double dots[] = {0.5, 4.0};
+  cairo_set_dash(cr, dots, 2, 0);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const double x = g.XForTime(frames[i].time_s);
+    const double y = g.YForYaw(values[i]);
+    if (i == 0) {
+      cairo_move_to(cr, x, y);
+    } else {
+      cairo_line_to(cr, x, y);
+    }
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
+// One eye's curve, thinner than the mean eye's (drawn over it) so both
+// stay visible.
+constexpr double kEyeCurveWidthPx = 2.0;
+void DrawEye(cairo_t* cr, const PanelGeometry& g, const PlotClip& c,
+             double Frame::*member, Rgb colour) {
+  SetColour(cr, colour);
+  cairo_set_line_width(cr, kEyeCurveWidthPx);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (size_t i = 0; i < c.frames.size(); ++i) {
+    const double x = g.XForTime(c.frames[i].time_s);
+    const double y = g.YForYaw(c.frames[i].*member);
+    if (i == 0) {
+      cairo_move_to(cr, x, y);
+    } else {
+      cairo_line_to(cr, x, y);
+    }
+  }
+  cairo_stroke(cr);
 }
 
 bool HasLids(const PlotClip& c) {
@@ -402,6 +497,15 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
     DrawIntervals(cr, row, eye_bands, row.top_px, row.height_px, false);
     DrawTargets(cr, row, curves, rows[r].pitch_row, pitch);
     if (rows[r].pitch_row) {
+      if (HasUpperLid(curves)) {
+        DrawPolyline(cr, row, curves.frames,
+                     Values(curves.frames, &Frame::upper_lid_deg),
+                     kUpperLidColour, true);
+      }
+      if (EyesApart(curves, true)) {
+        DrawEye(cr, row, curves, &Frame::left_eye_pitch_deg, kLeftEyeColour);
+        DrawEye(cr, row, curves, &Frame::right_eye_pitch_deg, kRightEyeColour);
+      }
       DrawPolyline(cr, row, curves.frames,
                    Values(curves.frames, &Frame::head_pitch_deg), kHeadColour,
                    false);
@@ -411,7 +515,14 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
       DrawPolyline(cr, row, curves.frames,
                    Values(curves.frames, &Frame::gaze_pitch_deg), kGazeColour,
                    false);
+      if (HasTrack(curves)) {
+        DrawTrack(cr, row, curves, &Frame::target_pitch_deg);
+      }
     } else {
+      if (EyesApart(curves, false)) {
+        DrawEye(cr, row, curves, &Frame::left_eye_yaw_deg, kLeftEyeColour);
+        DrawEye(cr, row, curves, &Frame::right_eye_yaw_deg, kRightEyeColour);
+      }
       DrawPolyline(cr, row, curves.frames,
                    Values(curves.frames, &Frame::head_yaw_deg), kHeadColour,
                    false);
@@ -421,6 +532,7 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
       DrawPolyline(cr, row, curves.frames,
                    Values(curves.frames, &Frame::gaze_yaw_deg), kGazeColour,
                    false);
+      if (HasTrack(curves)) DrawTrack(cr, row, curves, &Frame::target_yaw_deg);
     }
     cairo_restore(cr);
     DrawFrame(cr, row);
@@ -494,8 +606,15 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
   }
 }
 
-void DrawLegend(cairo_t* cr, double x, double y, bool pitch_velocity,
-                bool lids) {
+// What the legend lists beyond the curves every plot has.
+struct LegendExtras {
+  bool track = false;
+  bool eyes = false;
+  bool upper_lid = false;
+};
+
+void DrawLegend(cairo_t* cr, double x, double y, bool pitch_velocity, bool lids,
+                const LegendExtras& extras = {}) {
   struct LineEntry {
     Rgb colour;
     bool dashed;
@@ -523,6 +642,39 @@ void DrawLegend(cairo_t* cr, double x, double y, bool pitch_velocity,
     y += row;
   }
   cairo_set_dash(cr, nullptr, 0, 0);
+  struct Extra {
+    bool shown;
+    Rgb colour;
+    double width;
+    std::vector<double> dashes;
+    const char* text;
+  };
+  const Extra extra[] = {
+      {extras.track, kTrackColour, 1.5, {0.5, 4.0}, "target's track"},
+      {extras.eyes, kLeftEyeColour, kEyeCurveWidthPx, {}, "left eye"},
+      {extras.eyes, kRightEyeColour, kEyeCurveWidthPx, {}, "right eye"},
+      {extras.upper_lid,
+       kUpperLidColour,
+       kCurveWidthPx,
+       {7.0, 4.0},
+       "upper lid (pitch row)"},
+  };
+  for (const Extra& e : extra) {
+    if (!e.shown) continue;
+    SetColour(cr, e.colour);
+    cairo_set_line_width(cr, e.width);
+    cairo_set_line_cap(
+        cr, e.dashes.empty() ? CAIRO_LINE_CAP_BUTT : CAIRO_LINE_CAP_ROUND);
+    cairo_set_dash(cr, e.dashes.empty() ? nullptr : e.dashes.data(),
+                   static_cast<int>(e.dashes.size()), 0);
+    cairo_move_to(cr, x, y - 4);
+    cairo_line_to(cr, x + 28, y - 4);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    SetColour(cr, kFrameColour);
+    DrawText(cr, e.text, x + 36, y, 12);
+    y += row;
+  }
   y += 6;
   const std::pair<Rgb, const char*> bands[] = {
       {kSaccadeBand, "eye saccade"},
@@ -655,7 +807,8 @@ ClipDescription DescribeShift(const GazePlan& plan) {
 ClipDescription DescribeScript(const GazeScript& script) {
   ClipDescription description;
   for (const GazeTarget& t : script.targets) {
-    description.targets.push_back({t.onset_s, t.yaw_deg, t.pitch_deg});
+    description.targets.push_back({t.onset_s, t.yaw_deg, t.pitch_deg,
+                                   t.position.has_value() || !t.path.empty()});
   }
   description.mark_onsets = true;
   description.mode = script.mode;
@@ -700,7 +853,25 @@ absl::StatusOr<PlotLayout> LayoutPlot(const std::vector<PlotClip>& panels,
       pitch_lo = std::min(pitch_lo, t.pitch_deg);
       pitch_hi = std::max(pitch_hi, t.pitch_deg);
     }
+    const bool track = HasTrack(p);
+    const bool eyes = EyesApart(p, false) || EyesApart(p, true);
     for (const Frame& f : p.frames) {
+      if (track) {
+        lo = std::min(lo, f.target_yaw_deg);
+        hi = std::max(hi, f.target_yaw_deg);
+        pitch_lo = std::min(pitch_lo, f.target_pitch_deg);
+        pitch_hi = std::max(pitch_hi, f.target_pitch_deg);
+      }
+      if (eyes) {
+        lo = std::min({lo, f.left_eye_yaw_deg, f.right_eye_yaw_deg});
+        hi = std::max({hi, f.left_eye_yaw_deg, f.right_eye_yaw_deg});
+        pitch_lo =
+            std::min({pitch_lo, f.left_eye_pitch_deg, f.right_eye_pitch_deg});
+        pitch_hi =
+            std::max({pitch_hi, f.left_eye_pitch_deg, f.right_eye_pitch_deg});
+      }
+      pitch_lo = std::min(pitch_lo, f.upper_lid_deg);
+      pitch_hi = std::max(pitch_hi, f.upper_lid_deg);
       lo = std::min({lo, f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg});
       hi = std::max({hi, f.head_yaw_deg, f.eye_yaw_deg, f.gaze_yaw_deg});
       pitch_lo = std::min(
@@ -840,9 +1011,15 @@ absl::Status RenderPlot(const std::vector<PlotClip>& panels,
                 subtitles ? SubtitleFor(panels[i]) : "");
     }
     const PanelGeometry& last = layout->panels.back();
+    LegendExtras extras;
+    for (const PlotClip& p : panels) {
+      extras.track = extras.track || HasTrack(p);
+      extras.eyes = extras.eyes || EyesApart(p, false) || EyesApart(p, true);
+      extras.upper_lid = extras.upper_lid || HasUpperLid(p);
+    }
     DrawLegend(cr.get(), last.left_px + last.width_px + 20, last.top_px + 14,
                !layout->pitch_panels.empty() && options.velocity,
-               layout->lid_strip_height_px > 0);
+               layout->lid_strip_height_px > 0, extras);
     if (cairo_status_t s = cairo_status(cr.get()); s != CAIRO_STATUS_SUCCESS) {
       return CairoError("drawing", s);
     }

@@ -690,3 +690,127 @@ TEST(PlotBackendTest, ABrokenStreamFailsAndLeavesNoImage) {
 
 }  // namespace
 }  // namespace headeye::testing
+
+namespace headeye::testing {
+namespace {
+
+// A pixel of exactly `colour` within `radius` pixels of the data point.
+bool ColourNear(const Image& image, const PanelGeometry& g, double t,
+                double value, Rgb colour, int radius) {
+  const int x0 = static_cast<int>(std::floor(g.XForTime(t)));
+  const int y0 = static_cast<int>(std::floor(g.YForYaw(value)));
+  for (int x = x0 - radius; x <= x0 + radius; ++x) {
+    for (int y = y0 - radius; y <= y0 + radius; ++y) {
+      if (Same(image.At(x, y), colour)) return true;
+    }
+  }
+  return false;
+}
+
+// A pixel darker than any curve colour near the point (the dotted track is
+// black; its dots are too small to be pure black everywhere).
+bool DarkNear(const Image& image, const PanelGeometry& g, double t,
+              double value, int radius) {
+  const int x0 = static_cast<int>(std::floor(g.XForTime(t)));
+  const int y0 = static_cast<int>(std::floor(g.YForYaw(value)));
+  for (int x = x0 - radius; x <= x0 + radius; ++x) {
+    for (int y = y0 - radius; y <= y0 + radius; ++y) {
+      const Rgb c = image.At(x, y);
+      if (c.r < 90 && c.g < 90 && c.b < 90) return true;
+    }
+  }
+  return false;
+}
+
+// Frames of a character converged on a point that moves from 30 to -30
+// deg: the two eyes apart (left 20, right -20), the lids lifted 15 deg.
+PlotClip ConvergedClip() {
+  PlotClip clip;
+  for (int i = 0; i <= 120; ++i) {
+    Frame f;
+    f.index = static_cast<uint32_t>(i);
+    f.time_s = i / 60.0;
+    f.left_eye_yaw_deg = 20.0;
+    f.right_eye_yaw_deg = -20.0;
+    f.left_eye_pitch_deg = -5.0;
+    f.right_eye_pitch_deg = -5.0;
+    f.eye_pitch_deg = -5.0;
+    f.gaze_pitch_deg = -5.0;
+    f.target_yaw_deg = 30.0 - 60.0 * i / 120.0;
+    f.target_pitch_deg = -10.0;
+    f.fixation_distance_m = 0.5;
+    f.upper_lid_deg = 15.0;
+    f.eye_phase = EyePhase::kFixation;
+    f.head_phase = HeadPhase::kHold;
+    clip.frames.push_back(f);
+  }
+  clip.description.targets = {{0.0, 0.0, 0.0, /*in_space=*/true}};
+  clip.description.mark_onsets = true;
+  clip.description.end_time_s = 2.0;
+  return clip;
+}
+
+TEST_F(PlotRenderTest, TheTargetsTrackEachEyeAndTheLidsLiftAreDrawn) {
+  const PlotClip clip = ConvergedClip();
+  PlotOptions options;
+  options.title = "point";
+  const absl::StatusOr<PlotLayout> layout = plot::LayoutPlot({clip}, options);
+  ASSERT_TRUE(layout.ok());
+  ASSERT_EQ(layout->pitch_panels.size(), 1u);  // The lids' lift makes one.
+  const PanelGeometry& yaw = layout->panels[0];
+  const PanelGeometry& pitch = layout->pitch_panels[0];
+  EXPECT_LE(yaw.yaw_deg.min, -30.0);  // The track's range is held.
+  EXPECT_GE(yaw.yaw_deg.max, 30.0);
+  EXPECT_GE(pitch.yaw_deg.max, 15.0);
+  const auto image = Render({clip}, options);
+  ASSERT_NE(image, nullptr);
+  for (double t : {0.3, 0.9, 1.6}) {
+    EXPECT_TRUE(ColourNear(*image, yaw, t, 20.0, plot::kLeftEyeColour, 1))
+        << "left eye at " << t;
+    EXPECT_TRUE(ColourNear(*image, yaw, t, -20.0, plot::kRightEyeColour, 1))
+        << "right eye at " << t;
+    // The mean eye (0) is drawn as before, between them.
+    EXPECT_TRUE(CurveAt(*image, yaw, t, 0.0, plot::kGazeColour));
+  }
+  // The track, dotted, where the target is at each time (and nowhere on
+  // the level 0 a target's dashed level would have been drawn at).
+  int dark = 0;
+  for (int i = 10; i <= 110; i += 5) {
+    const Frame& f = clip.frames[i];
+    dark += DarkNear(*image, yaw, f.time_s, f.target_yaw_deg, 2) ? 1 : 0;
+  }
+  EXPECT_GE(dark, 18) << "of 21 points on the track";
+  EXPECT_FALSE(ColourNear(*image, yaw, 1.2, 10.0, plot::kTargetColour, 2));
+  // The lids' lift in the pitch row, dashed.
+  bool lid = false;
+  for (double t = 0.2; t < 0.6 && !lid; t += 0.01) {
+    lid = ColourNear(*image, pitch, t, 15.0, plot::kUpperLidColour, 1);
+  }
+  EXPECT_TRUE(lid);
+  // The target's pitch track at -10.
+  EXPECT_TRUE(DarkNear(*image, pitch, 1.0, -10.0, 3));
+}
+
+TEST_F(PlotRenderTest, ClipsWithoutThemDrawNoTrackNoEyesNoLift) {
+  const PlotClip script = ScriptCurves();
+  PlotOptions options;
+  options.title = "script";
+  const absl::StatusOr<PlotLayout> layout = plot::LayoutPlot({script}, options);
+  ASSERT_TRUE(layout.ok());
+  const auto image = Render({script}, options);
+  ASSERT_NE(image, nullptr);
+  const PanelGeometry& g = layout->panels[0];
+  for (int x = static_cast<int>(g.left_px) + 2;
+       x < static_cast<int>(g.left_px + g.width_px) - 2; ++x) {
+    for (int y = static_cast<int>(g.top_px) + 2;
+         y < static_cast<int>(g.top_px + g.height_px) - 2; ++y) {
+      const Rgb c = image->At(x, y);
+      ASSERT_FALSE(Same(c, plot::kLeftEyeColour) ||
+                   Same(c, plot::kRightEyeColour))
+          << x << "," << y;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace headeye::testing

@@ -10,7 +10,10 @@
 // axis: yaw; pitch (when any frame or target has a nonzero pitch);
 // velocity (PlotOptions::velocity); then the phase strips and, when any
 // frame blinks, a strip of the eyelid closure. A clip of many targets (a
-// gaze script) marks each target's onset and level.
+// gaze script) marks each target's onset and level; a target in space (a
+// point or a path) is drawn as its track, the frames' target direction,
+// against the gaze. Where the two eyes' angles differ each is drawn too,
+// and where the lids follow the eyes upper_lid_deg is in the pitch row.
 //
 // The layout is a pure function (LayoutPlot) so tests can find where a data
 // point lands in the image and check the pixel there.
@@ -44,6 +47,9 @@ struct PlotTarget {
   double onset_s = 0.0;    // Clip time, seconds.
   double yaw_deg = 0.0;    // Body frame, + left.
   double pitch_deg = 0.0;  // Body frame, + up.
+  // A point or a path: its direction is the frames' target_yaw_deg and
+  // target_pitch_deg (drawn as the target's track), not a level.
+  bool in_space = false;
 };
 
 // What a clip is, for drawing it beside its frames: one description for a
@@ -179,6 +185,13 @@ inline constexpr Rgb kEyeColour = {255, 127, 14};   // Orange.
 inline constexpr Rgb kGazeColour = {44, 160, 44};   // Green.
 inline constexpr Rgb kTargetColour = {90, 90, 90};  // Dark grey, dashed.
 inline constexpr Rgb kLidColour = {140, 86, 75};    // Brown, the closure.
+// The target's track (clips with points or paths), dotted, and each eye's
+// angle where the two differ (vergence), thin.
+inline constexpr Rgb kTrackColour = {0, 0, 0};
+inline constexpr Rgb kLeftEyeColour = {214, 39, 40};     // Red.
+inline constexpr Rgb kRightEyeColour = {148, 103, 189};  // Purple.
+// upper_lid_deg in the pitch row, dashed, where a frame has it.
+inline constexpr Rgb kUpperLidColour = kLidColour;
 inline constexpr double kCurveWidthPx = 2.5;
 
 // Draws the panels and writes the image to `out` (binary for PNG). Errors:
