@@ -1,6 +1,6 @@
 # libFuzzer targets (HEADEYE_BUILD_FUZZERS, clang only): what the server does
 # with request and script bytes, the model-tables validation, model files
-# and the calibration recordings parser. scripts/fuzz.sh builds and runs
+# the calibration recordings parser and the exports' rig files. scripts/fuzz.sh builds and runs
 # them; seed corpora are in corpus/<name>/, dictionaries in <name>.dict.
 function(headeye_fuzzer name source)
   add_executable(${name} ${source})
@@ -14,6 +14,8 @@ headeye_fuzzer(headeye_tables_fuzzer tables_fuzzer.cc headeye::model)
 headeye_fuzzer(headeye_script_fuzzer script_fuzzer.cc headeye::wire headeye::model)
 headeye_fuzzer(headeye_model_file_fuzzer model_file_fuzzer.cc
   headeye::model_file headeye::model)
+headeye_fuzzer(headeye_rig_file_fuzzer rig_file_fuzzer.cc headeye::export
+  headeye::model)
 if(HEADEYE_BUILD_C_API)
   headeye_fuzzer(headeye_capi_fuzzer capi_fuzzer.cc headeye::c headeye::model)
 endif()

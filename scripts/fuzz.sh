@@ -26,7 +26,7 @@ rss_limit_mb="${FUZZ_RSS_LIMIT_MB:-2048}"
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(headeye_request_fuzzer
   headeye_script_fuzzer headeye_tables_fuzzer headeye_model_file_fuzzer
-  headeye_recordings_fuzzer headeye_capi_fuzzer)
+  headeye_recordings_fuzzer headeye_capi_fuzzer headeye_rig_file_fuzzer)
 
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja \
