@@ -863,5 +863,51 @@ TEST_F(ReadbackTest, TheCliWritesVrmaOnlyToAFile) {
   EXPECT_TRUE(read["expressions"].contains("blink"));
 }
 
+TEST_F(ReadbackTest, TheCliTakesRigsRigFilesAndAllChannels) {
+  const std::vector<std::string> shift = {kHeadeyeBinary, "synth",
+                                          "--angle=40",   "--display-time=1",
+                                          "--fps=30",     "--local"};
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv = shift;
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return RunTool(argv);
+  };
+  const SubprocessResult bvh =
+      run({"--format=bvh", "--rig=metahuman", "--neck-share=0.5"});
+  ASSERT_TRUE(bvh.ok()) << bvh.Describe();
+  EXPECT_THAT(bvh.stdout_text, HasSubstr("ROOT neck_02\n"));
+  EXPECT_THAT(bvh.stdout_text, HasSubstr("\tJOINT head\n"));
+  EXPECT_THAT(bvh.stdout_text, HasSubstr("JOINT FACIAL_L_Eye\n"));
+  EXPECT_THAT(bvh.stdout_text, HasSubstr("JOINT FACIAL_R_Eye\n"));
+  const std::string rig = Save("rig.json", R"({"name": "r", "joints": {
+      "head": {"bone": "Kopf"}, "leftEye": {"bone": "Auge L"},
+      "rightEye": {"bone": "Auge R"}}})");
+  const std::string glb = dir_.File("r.glb");
+  const SubprocessResult made =
+      run({"--format=glb", "--rig=" + rig, "--out=" + glb});
+  ASSERT_TRUE(made.ok()) << made.Describe();
+  const json read = Node("rig_readback.mjs", glb);
+  EXPECT_TRUE(read["tracks"].contains("Kopf"));
+  EXPECT_TRUE(read["tracks"].contains("Auge_L"));  // three.js: ' ' -> '_'.
+  // A bad rig file is a usage error naming the field; nothing is written.
+  const std::string bad = Save(
+      "bad.json",
+      R"({"joints": {"head": {"bone": "H", "rest": [0, 0, 0, 3]}, "leftEye": {"bone": "L"}, "rightEye": {"bone": "R"}}})");
+  const SubprocessResult refused =
+      run({"--format=glb", "--rig=" + bad, "--out=" + dir_.File("x.glb")});
+  EXPECT_EQ(refused.exit_code, 2) << refused.Describe();
+  EXPECT_THAT(
+      refused.stderr_text,
+      HasSubstr("--rig: " + bad + ": joints.head.rest: must be a unit"));
+  EXPECT_TRUE(ReadFile(dir_.File("x.glb")).empty());
+  // --all-channels: every frame field, for a single shift too.
+  const SubprocessResult all = run({"--all-channels"});
+  ASSERT_TRUE(all.ok()) << all.Describe();
+  EXPECT_EQ(SplitLines(all.stdout_text).front(),
+            exporter::CsvHeader(ChannelSet::All()));
+  const SubprocessResult plain = run({});
+  EXPECT_EQ(SplitLines(plain.stdout_text).front(), exporter::kCsvHeader);
+}
+
 }  // namespace
 }  // namespace headeye::testing
