@@ -541,16 +541,36 @@ TEST(ArkitTest, WeightsEqualTheFormulasOnEveryFrameOfASweep) {
 TEST(ArkitTest, TheCliWritesTheFormulasOfTheClipsFrames) {
   TempDir dir;
   ASSERT_TRUE(dir.ok());
-  const std::string script = dir.File("s.json");
-  ASSERT_TRUE(WriteFile(script, R"({"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL",
+  // Angles at infinity sweeping yaw and pitch with blinks, and near points
+  // (a point at 0.35 m, a path passing at 2 m) whose eyes differ.
+  const std::string angles = dir.File("angles.json");
+  ASSERT_TRUE(WriteFile(angles, R"({"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL",
     "blinks": true, "seed": 4, "targets": [
       {"onset_s": 0.1, "yaw_deg": 60, "pitch_deg": 25},
       {"onset_s": 1.0, "yaw_deg": -70, "pitch_deg": -35},
       {"onset_s": 2.0, "yaw_deg": 15, "pitch_deg": 40, "display_time_s": 1}]})"));
-  for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{},
-        {"--arkit-out-deg=20", "--arkit-in-deg=30", "--arkit-up-deg=15",
-         "--arkit-down-deg=25"}}) {
+  const std::string points = dir.File("points.json");
+  ASSERT_TRUE(WriteFile(points, R"({"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL",
+    "blinks": true, "seed": 2, "targets": [
+      {"onset_s": 0.2, "position": {"x_m": 0.15, "y_m": 0.05, "z_m": 0.4},
+       "display_time_s": 1.0},
+      {"onset_s": 1.2, "display_time_s": 2.5, "path": [
+        {"time_s": 0, "position": {"x_m": -1.5, "y_m": 0.1, "z_m": 2.0}},
+        {"time_s": 2.0, "position": {"x_m": 1.5, "y_m": 0.1, "z_m": 2.0}}]}]})"));
+  struct Case {
+    std::string script;
+    std::vector<std::string> extra;
+  };
+  const std::vector<Case> cases = {
+      {angles, {}},
+      {angles,
+       {"--arkit-out-deg=20", "--arkit-in-deg=30", "--arkit-up-deg=15",
+        "--arkit-down-deg=25"}},
+      {points, {}},
+  };
+  for (const Case& c : cases) {
+    const std::string& script = c.script;
+    const std::vector<std::string>& extra = c.extra;
     std::vector<std::string> argv = {kHeadeyeBinary, "script", script,
                                      "--local", "--format=arkit-csv"};
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -581,9 +601,13 @@ TEST(ArkitTest, TheCliWritesTheFormulasOfTheClipsFrames) {
     }
     exporter::ArkitRanges ranges;
     if (!extra.empty()) ranges = {20.0, 30.0, 15.0, 25.0};
-    bool blinked = false;
-    for (const Frame& f : frames) blinked = blinked || f.eyelid_closure > 0.5;
-    EXPECT_TRUE(blinked);
+    bool blinked = false, apart = false;
+    for (const Frame& f : frames) {
+      blinked = blinked || f.eyelid_closure > 0.5;
+      apart = apart || std::abs(f.left_eye_yaw_deg - f.right_eye_yaw_deg) > 1;
+    }
+    EXPECT_TRUE(blinked) << script;
+    EXPECT_EQ(apart, script == points) << script;
     ExpectArkitRows(arkit.stdout_text, frames, ranges);
   }
 }
@@ -907,6 +931,54 @@ TEST_F(ReadbackTest, TheCliTakesRigsRigFilesAndAllChannels) {
             exporter::CsvHeader(ChannelSet::All()));
   const SubprocessResult plain = run({});
   EXPECT_EQ(SplitLines(plain.stdout_text).front(), exporter::kCsvHeader);
+}
+
+TEST_F(ReadbackTest, APointScriptsEyesTurnApartInTheFile) {
+  const std::string script = Save("near.json", R"({"fps": 30,
+    "mode": "SYNTHESIS_MODE_NATURAL", "targets": [
+      {"onset_s": 0.1, "position": {"x_m": -0.1, "y_m": 0.2, "z_m": 0.35}}]})");
+  const SubprocessResult csv =
+      RunTool({kHeadeyeBinary, "script", script, "--local", "--all-channels"});
+  ASSERT_TRUE(csv.ok()) << csv.Describe();
+  const auto rows = CsvRows(csv.stdout_text);
+  std::map<std::string, size_t> column;
+  for (size_t k = 0; k < rows[0].size(); ++k) column[rows[0][k]] = k;
+  const std::string glb = dir_.File("near.glb");
+  const SubprocessResult made =
+      RunTool({kHeadeyeBinary, "script", script, "--local", "--format=glb",
+               "--out=" + glb});
+  ASSERT_TRUE(made.ok()) << made.Describe();
+  const json read = Node("rig_readback.mjs", glb);
+  std::vector<Frame> frames;
+  double vergence = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    Frame f;
+    auto at = [&](const char* name) { return Number(rows[i][column[name]]); };
+    f.head_yaw_deg = at("head_yaw_deg");
+    f.head_pitch_deg = at("head_pitch_deg");
+    f.left_eye_yaw_deg = at("left_eye_yaw_deg");
+    f.right_eye_yaw_deg = at("right_eye_yaw_deg");
+    f.left_eye_pitch_deg = at("left_eye_pitch_deg");
+    f.right_eye_pitch_deg = at("right_eye_pitch_deg");
+    vergence =
+        std::max(vergence, std::abs(f.left_eye_yaw_deg - f.right_eye_yaw_deg));
+    frames.push_back(f);
+  }
+  EXPECT_GT(vergence, 5.0);  // 0.35 m away: the eyes converge by ~10 deg.
+  const NamedRig rig = *exporter::BuiltInRig("headeye");
+  for (RigJointId id :
+       {RigJointId::kHead, RigJointId::kLeftEye, RigJointId::kRightEye}) {
+    const auto& values = read["tracks"][rig.joint(id).bone]["values"];
+    ASSERT_EQ(values.size(), 4 * frames.size());
+    double worst = 0;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const Q got{values[4 * i].get<double>(), values[4 * i + 1].get<double>(),
+                  values[4 * i + 2].get<double>(),
+                  values[4 * i + 3].get<double>()};
+      worst = std::max(worst, AngleDeg(got, Expected(rig, id, frames[i])));
+    }
+    EXPECT_LT(worst, kRigDeg) << rig.joint(id).bone;
+  }
 }
 
 }  // namespace
