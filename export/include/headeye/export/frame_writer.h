@@ -44,7 +44,10 @@ struct ClipInfo {
   // three-node rig. pitch adds head_pitch_deg, eye_pitch_deg and
   // gaze_pitch_deg to CSV and JSONL (glTF and BVH rotate by the pitch in
   // any case: 0 for a single shift); eyelid adds eyelid_closure, and the
-  // two lid joints to glTF and BVH; target adds target_index. docs/export.md.
+  // two lid joints to glTF and BVH; target adds target_index; eyes adds
+  // the four per-eye angles and turns each eye joint by its own; aim adds
+  // target_yaw_deg, target_pitch_deg, fixation_distance_m; upper_lid adds
+  // upper_lid_deg and lifts the lid joints by it. docs/export.md.
   ChannelSet channels;
   // The synthesis mode, recorded in the glTF file's asset.extras.
   SynthesisMode mode = SynthesisMode::kGazeLocked;
