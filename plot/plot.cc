@@ -608,6 +608,7 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
 
 // What the legend lists beyond the curves every plot has.
 struct LegendExtras {
+  bool levels = true;  // Some target is an angle, drawn as a dashed level.
   bool track = false;
   bool eyes = false;
   bool upper_lid = false;
@@ -630,6 +631,7 @@ void DrawLegend(cairo_t* cr, double x, double y, bool pitch_velocity, bool lids,
   // velocity row pitch is dashed.)
   const double row = 22;
   for (const LineEntry& e : lines) {
+    if (e.dashed && !extras.levels) continue;
     SetColour(cr, e.colour);
     cairo_set_line_width(cr, e.dashed ? 1.5 : kCurveWidthPx);
     const double dashes[] = {8.0, 5.0};
@@ -1012,11 +1014,17 @@ absl::Status RenderPlot(const std::vector<PlotClip>& panels,
     }
     const PanelGeometry& last = layout->panels.back();
     LegendExtras extras;
+    bool any_target = false, any_level = false;
     for (const PlotClip& p : panels) {
+      for (const PlotTarget& t : p.description.targets) {
+        any_target = true;
+        any_level = any_level || !t.in_space;
+      }
       extras.track = extras.track || HasTrack(p);
       extras.eyes = extras.eyes || EyesApart(p, false) || EyesApart(p, true);
       extras.upper_lid = extras.upper_lid || HasUpperLid(p);
     }
+    extras.levels = any_level || !any_target;
     DrawLegend(cr.get(), last.left_px + last.width_px + 20, last.top_px + 14,
                !layout->pitch_panels.empty() && options.velocity,
                layout->lid_strip_height_px > 0, extras);
