@@ -168,6 +168,7 @@ class BvhWriter final : public FrameWriter {
       : out_(out), rig_(std::move(rig)) {}
 
   absl::Status Begin(const ClipInfo& info) override {
+    if (absl::Status s = CheckBvhNames(rig_); !s.ok()) return s;
     return clip_.Begin(info);
   }
   absl::Status Write(const Frame& frame) override { return clip_.Add(frame); }

@@ -3,6 +3,7 @@
 
 #include "headeye/export/named_rig.h"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -357,6 +358,23 @@ absl::StatusOr<NamedRig> ParseRigFile(std::string_view text) {
     }
   }
   return rig;
+}
+
+absl::Status CheckBvhNames(const NamedRig& rig) {
+  for (RigJointId id : kAllJoints) {
+    const RigJoint& joint = rig.joint(id);
+    if (!joint.present) continue;
+    for (char c : joint.bone) {
+      if (std::isspace(static_cast<unsigned char>(c)) || c == '{' || c == '}') {
+        return FieldError(
+            absl::StrCat("joints.", std::string(RigJointKey(id)), ".bone"),
+            absl::StrCat("'", joint.bone,
+                         "' has white space or a brace, which a BVH joint "
+                         "name cannot hold"));
+      }
+    }
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<NamedRig> LoadRig(std::string_view name_or_path) {

@@ -11,7 +11,8 @@
 //    present with non-empty, distinct bone names, rests unit quaternions
 //    (within 1e-12 after normalization), the neck share in [0, 1] and 0
 //    without a neck;
-//  - a writer refuses the accepted rig, or writes nothing.
+//  - a writer refuses the accepted rig (BVH: unless a bone name has white
+//    space or a brace, CheckBvhNames), or writes nothing.
 
 #include <array>
 #include <cmath>
@@ -88,7 +89,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::ostringstream out;
     auto writer = headeye::exporter::MakeFrameWriter(format, &out, options);
     Check(writer.ok());
-    Check((*writer)->Begin(info).ok());
+    const absl::Status begun = (*writer)->Begin(info);
+    // BVH alone refuses names it cannot hold (white space, braces).
+    if (std::string_view(format) == "bvh" &&
+        !headeye::exporter::CheckBvhNames(*rig).ok()) {
+      Check(begun.code() == absl::StatusCode::kInvalidArgument);
+      continue;
+    }
+    Check(begun.ok());
     for (uint32_t i = 0; i < 3; ++i) {
       headeye::Frame f;
       f.index = i;

@@ -198,6 +198,12 @@ absl::StatusOr<FrameOutput> FrameOutputFrom(const CliOptions& options) {
   if (!options.rig.empty()) {
     absl::StatusOr<exporter::NamedRig> rig = exporter::LoadRig(options.rig);
     if (!rig.ok()) return rig.status();
+    if (options.format == "bvh") {
+      if (absl::Status s = exporter::CheckBvhNames(*rig); !s.ok()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--rig: ", options.rig, ": ", s.message()));
+      }
+    }
     output.writer.rig = *std::move(rig);
   }
   if (options.neck_share.has_value()) {

@@ -924,6 +924,17 @@ TEST_F(ReadbackTest, TheCliTakesRigsRigFilesAndAllChannels) {
       refused.stderr_text,
       HasSubstr("--rig: " + bad + ": joints.head.rest: must be a unit"));
   EXPECT_TRUE(ReadFile(dir_.File("x.glb")).empty());
+  // BVH splits names at white space: the rig with "Auge L" is refused there.
+  const SubprocessResult spaced = run({"--format=bvh", "--rig=" + rig});
+  EXPECT_EQ(spaced.exit_code, 2) << spaced.Describe();
+  EXPECT_THAT(spaced.stderr_text,
+              HasSubstr("--rig: " + rig +
+                        ": joints.leftEye.bone: 'Auge L' has white space"));
+  std::ostringstream sink;
+  auto bvh_writer =
+      exporter::MakeBvhWriter(&sink, *exporter::ParseRigFile(ReadFile(rig)));
+  EXPECT_THAT(std::string(bvh_writer->Begin(SweepInfo()).message()),
+              StartsWith("joints.leftEye.bone: "));
   // --all-channels: every frame field, for a single shift too.
   const SubprocessResult all = run({"--all-channels"});
   ASSERT_TRUE(all.ok()) << all.Describe();

@@ -78,6 +78,11 @@ absl::StatusOr<NamedRig> BuiltInRig(std::string_view name);
 // ("joints.leftEye.rest[3]: ...") and the allowed values.
 absl::StatusOr<NamedRig> ParseRigFile(std::string_view json);
 
+// OK unless a bone of `rig` has white space (or is otherwise unfit for a
+// BVH name, which readers split at white space): INVALID_ARGUMENT
+// "joints.KEY.bone: ...".
+absl::Status CheckBvhNames(const NamedRig& rig);
+
 // `name_or_path`: a built-in name, else a file ending in ".json" read and
 // parsed (NOT_FOUND if it cannot be read). Error messages lead with
 // "--rig: ".
