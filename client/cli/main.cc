@@ -75,8 +75,11 @@ ABSL_FLAG(std::string, rig, "",
           "(bone names, rest rotations, parents, neck share; "
           "docs/export.md). Rotations are written as rest * delta.");
 ABSL_FLAG(std::optional<std::string>, neck_share, std::nullopt,
-          "With --rig: the share of the head's rotation the rig's neck bone "
-          "takes, [0, 1]; overrides the rig's own (0 for the built-in rigs).");
+          "synth, script with --format gltf, glb, bvh or vrma: the share of "
+          "the head's rotation the rig's neck bone takes, [0, 1]; overrides "
+          "the rig's own (0 for the built-in rigs). Needs a rig with a neck: "
+          "vrm (vrma's default), mixamo, metahuman or a rig file with "
+          "joints.neck.");
 ABSL_FLAG(std::optional<std::string>, arkit_out_deg, std::nullopt,
           "arkit-csv: the eye yaw away from the nose at which eyeLookOut "
           "reaches 1, degrees, (0, 90]; default 45.");
