@@ -535,12 +535,23 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
   double eye_yaw, eye_pitch;
   NaturalEye(s.natural, pos, range, &eye_yaw, &eye_pitch);
   if (free_eye != nullptr) {
-    // The demand and the soft limit's widths, for each eye's own limit.
+    // The demand and the soft limit's widths, for each eye's own limit;
+    // free_eye[2] holds the largest correction on entry. An eye within it
+    // of the demand stays inside the band's inner edge, where the normalised
+    // radius is 1 - w0 / OMR, when the demand's radius plus the correction
+    // over the smaller semi-axis is below that.
+    const double margin = free_eye[2];
     free_eye[0] = pos.gaze[0] - pos.head[0];
     free_eye[1] = pos.gaze[1] - pos.head[1];
-    free_eye[2] = 1.0;
-    free_eye[3] = s.natural.width_full_deg;
-    free_eye[4] = WidthOf(s.natural, pos);
+    if (OculomotorRadius(range, free_eye[0], free_eye[1]) +
+            margin / std::min(range.yaw_deg, range.pitch_deg) <
+        1.0 - s.natural.width_full_deg / range.yaw_deg) {
+      free_eye[2] = 2.0;
+    } else {
+      free_eye[2] = 1.0;
+      free_eye[3] = s.natural.width_full_deg;
+      free_eye[4] = WidthOf(s.natural, pos);
+    }
   }
   f->head_yaw_deg = pos.head[0] + 0.0;
   f->eye_yaw_deg = eye_yaw + 0.0;
@@ -598,9 +609,16 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
         s.start.eye_pitch_deg +
         (s.eye_saccade_pitch_deg * saccade.progress - head_pitch_change);
     if (free_eye != nullptr) {
+      // As NATURAL's above, for the clamp at the ellipse.
+      const double margin = free_eye[2];
       free_eye[0] = eye_yaw;
       free_eye[1] = eye_pitch;
-      free_eye[2] = 0.0;
+      free_eye[2] =
+          OculomotorRadius(range, eye_yaw, eye_pitch) +
+                      margin / std::min(range.yaw_deg, range.pitch_deg) <
+                  1.0
+              ? 2.0
+              : 0.0;
     }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
@@ -756,6 +774,9 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     const bool clamp_eyes =
         plan.space.enabled && plan.script.mode != SynthesisMode::kPaper;
     double free_eye[5];
+    if (clamp_eyes) {
+      free_eye[2] = plan.space.shifts[cursor->shift].max_correction_deg;
+    }
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
                   clamp_eyes ? free_eye : nullptr);
     f->target_index = static_cast<uint32_t>(k);

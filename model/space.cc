@@ -500,6 +500,16 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
       }
     }
   }
+  const auto widest = [&](const double* c) {
+    s.max_correction_deg =
+        std::max({s.max_correction_deg, std::fabs(c[0]) + std::fabs(c[1]),
+                  std::fabs(c[2]) + std::fabs(c[3])});
+  };
+  widest(s.still);
+  for (const SpaceKnot& k : s.knots) widest(k.value);
+  // Hermite between knots can pass them slightly; and the untabulated
+  // corrections (angle targets both) are 0.
+  s.max_correction_deg = 1.25 * s.max_correction_deg + 0.01;
   return s;
 }
 
@@ -556,7 +566,9 @@ void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
   if (free_eye != nullptr) {
     double ly = free_eye[0] + c[0], lp = free_eye[1] + c[1];
     double ry = free_eye[0] + c[2], rp = free_eye[1] + c[3];
-    if (free_eye[2] == 0.0) {
+    if (free_eye[2] == 2.0) {
+      // Both eyes are well inside: the limit leaves them alone.
+    } else if (free_eye[2] == 0.0) {
       ClampToOculomotorRange(*range, &ly, &lp);
       ClampToOculomotorRange(*range, &ry, &rp);
     } else {

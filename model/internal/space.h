@@ -148,6 +148,10 @@ struct SpaceShift {
   // fields `still_fixation`.
   double still_s = 0.0;
   double still[4] = {0, 0, 0, 0};
+  // The largest correction of either eye over the shift, |yaw| + |pitch|,
+  // degrees: where the model's eye is further than this inside the range's
+  // limit, neither corrected eye can reach it and the limit is skipped.
+  double max_correction_deg = 0.0;
   Fixation still_fixation;
   // PAPER: the cyclopean direction stays the paper's (no conjugate part).
   bool conjugate = true;
@@ -205,8 +209,9 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 // the eye and gaze as their means, the target's direction and distance.
 // `saccade_end_s` is the shift's landing; the phase reads SACCADE until
 // the vergence has landed too. With `free_eye` (the model's eye before its
-// limit: yaw, pitch, then 0 for GAZE_LOCKED's clamp or 1 and the soft
-// limit's full and current widths for NATURAL's) each eye is its
+// limit: yaw, pitch, then 0 for GAZE_LOCKED's clamp, 1 and the soft limit's
+// full and current widths for NATURAL's, or 2 where no corrected eye can
+// reach the limit) each eye is its
 // correction added to it, then limited to `range` as the mode limits the
 // eye, so the range bounds each eye rather than their uncorrected mean.
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
