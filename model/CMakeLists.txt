@@ -9,6 +9,7 @@ add_library(headeye_model
   clip.cc
   frame.cc
   limits.cc
+  live.cc
   numbers.cc
   pitch.cc
   plan.cc

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "model/internal/sorted_lookup.h"
@@ -134,71 +135,130 @@ double GazeBlinkProbability(double amplitude_deg) {
          (kGazeBlinkFullAmplitudeDeg - kGazeBlinkMinAmplitudeDeg);
 }
 
-BlinkPlan MakeBlinkPlan(bool enabled, uint64_t seed,
-                        absl::Span<const BlinkShift> shifts) {
+namespace {
+
+// The gaze-evoked blink shift k would have if nothing cut it: nullopt when
+// its draw says none, when it would start inside its own saccade (a NATURAL
+// retarget while a saccade is in flight has its saccade from the onset on,
+// and so no blink of its own) or before the previous gaze-evoked blink has
+// ended (`previous_end`).
+std::optional<Blink> GazeEvokedBlinkOf(uint64_t seed, uint64_t k,
+                                       const BlinkShift& s,
+                                       double previous_end) {
+  const double p = GazeBlinkProbability(s.amplitude_deg);
+  if (!(BlinkUniform(seed, BlinkStream::kGazeEvoked, k,
+                     BlinkDraw::kOccursOrPosition) < p)) {
+    return std::nullopt;
+  }
+  const double lead =
+      kGazeBlinkLeadMaxS *
+      (1.0 - BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kLead));
+  const double start = std::max(s.onset_s, s.first_motion_s - lead);
+  if (!(start < s.saccade_start_s) || start < previous_end) return std::nullopt;
+  return MakeBlink(
+      start,
+      BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kClosing),
+      BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kHold),
+      BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kOpening));
+}
+
+// Sweeps one forbidden stretch [from, to) (in increasing `from` over the
+// whole plan) into the windows: the time since the last one, if any, is a
+// window.
+void Forbid(double from, double to, BlinkPlan* plan) {
+  BlinkPlan::Resume& r = plan->resume;
+  if (to <= r.cursor_s) return;
+  if (from > r.cursor_s) {
+    plan->windows.push_back({r.cursor_s, from, r.fixation_s});
+    r.fixation_s += from - r.cursor_s;
+  }
+  r.cursor_s = to;
+}
+
+// Sweeps shift `s`'s forbidden stretches, each from kBlinkMaxDurationS
+// before it but never from before the shift's onset (the planner does not
+// look ahead, behaviour-spec 2.9): its saccade and lead-in, cut at
+// `next_onset`, and
+// its gaze-evoked blink `blink` (if it drew one), which it keeps only if
+// the blink starts before `next_onset`; a blink it does not keep still
+// forbids its lead-in up to the next onset, as it did before that onset
+// was known. Both start in [onset_s, next_onset), so shift by shift is in
+// increasing order.
+void ForbidShift(const BlinkShift& s, double next_onset, const Blink* blink,
+                 BlinkPlan* plan) {
+  std::pair<double, double> stretches[2];
+  int n = 0;
+  // The lead-in counts up to the next onset even when the saccade would
+  // have started after it.
+  const double saccade_from =
+      std::max(s.onset_s, s.saccade_start_s - kBlinkMaxDurationS);
+  const double saccade_end = std::min(s.saccade_end_s, next_onset);
+  if (saccade_from < saccade_end) stretches[n++] = {saccade_from, saccade_end};
+  if (blink != nullptr) {
+    const double from =
+        std::max(s.onset_s, blink->start_s - kBlinkMaxDurationS);
+    const double to = blink->start_s < next_onset
+                          ? blink->end_s
+                          : std::min(blink->start_s, next_onset);
+    if (from < to) stretches[n++] = {from, to};
+  }
+  if (n == 2 && stretches[1] < stretches[0]) {
+    std::swap(stretches[0], stretches[1]);
+  }
+  for (int i = 0; i < n; ++i) {
+    Forbid(stretches[i].first, stretches[i].second, plan);
+  }
+}
+
+}  // namespace
+
+BlinkPlan MakeEmptyBlinkPlan(bool enabled, uint64_t seed) {
   BlinkPlan plan;
   plan.enabled = enabled;
   plan.seed = seed;
-  if (!enabled) return plan;
+  if (enabled) plan.windows.push_back({0.0, kInfinity, 0.0});
+  return plan;
+}
 
-  // Gaze-evoked blinks, in shift order, which is start order: each starts
-  // at or after its own onset and before the next one.
-  double previous_end = -kInfinity;
-  for (size_t k = 0; k < shifts.size(); ++k) {
-    const BlinkShift& s = shifts[k];
-    const double p = GazeBlinkProbability(s.amplitude_deg);
-    if (!(BlinkUniform(seed, BlinkStream::kGazeEvoked, k,
-                       BlinkDraw::kOccursOrPosition) < p)) {
-      continue;
+void AppendBlinkShift(const BlinkShift& shift, BlinkPlan* plan) {
+  if (!plan->enabled) return;
+  BlinkPlan::Resume& r = plan->resume;
+  // The last shift's stretches were swept uncut: undo them (and the open
+  // window), then sweep them as this onset cuts them, for good.
+  plan->windows.resize(r.windows);
+  if (r.has_last) {
+    // A blink must start before the next onset.
+    if (r.last_blink && !(r.last_blink->start_s < shift.onset_s)) {
+      plan->gaze_evoked.pop_back();
     }
-    const double lead =
-        kGazeBlinkLeadMaxS * (1.0 - BlinkUniform(seed, BlinkStream::kGazeEvoked,
-                                                 k, BlinkDraw::kLead));
-    const double start = std::max(s.onset_s, s.first_motion_s - lead);
-    // Never inside a saccade: not in the one it accompanies (a NATURAL
-    // retarget while a saccade is in flight has its saccade from the onset
-    // on, and so no blink of its own), not in an earlier one.
-    if (!(start < s.next_onset_s) || !(start < s.saccade_start_s) ||
-        start < previous_end) {
-      continue;
-    }
-    GazeEvokedBlink g;
-    g.shift_index = static_cast<uint32_t>(k);
-    g.blink = MakeBlink(
-        start,
-        BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kClosing),
-        BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kHold),
-        BlinkUniform(seed, BlinkStream::kGazeEvoked, k, BlinkDraw::kOpening));
-    previous_end = g.blink.end_s;
-    plan.gaze_evoked.push_back(g);
+    ForbidShift(r.last, shift.onset_s, r.last_blink ? &*r.last_blink : nullptr,
+                plan);
+    r.windows = plan->windows.size();
   }
+  const double saved_cursor = r.cursor_s;
+  const double saved_fixation = r.fixation_s;
 
-  // Where spontaneous blinks may not start: from kBlinkMaxDurationS before
-  // a saccade (cut at the next onset) to its end, and likewise around each
-  // gaze-evoked blink.
-  std::vector<std::pair<double, double>> forbidden;
-  forbidden.reserve(shifts.size() + plan.gaze_evoked.size());
-  for (const BlinkShift& s : shifts) {
-    const double end = std::min(s.saccade_end_s, s.next_onset_s);
-    if (s.saccade_start_s < end) {
-      forbidden.emplace_back(s.saccade_start_s - kBlinkMaxDurationS, end);
-    }
-  }
-  for (const GazeEvokedBlink& g : plan.gaze_evoked) {
-    forbidden.emplace_back(g.blink.start_s - kBlinkMaxDurationS, g.blink.end_s);
-  }
-  std::sort(forbidden.begin(), forbidden.end());
-  double cursor = 0.0;
-  double fixation = 0.0;
-  for (const auto& [from, to] : forbidden) {
-    if (to <= cursor) continue;
-    if (from > cursor) {
-      plan.windows.push_back({cursor, from, fixation});
-      fixation += from - cursor;
-    }
-    cursor = to;
-  }
-  plan.windows.push_back({cursor, kInfinity, fixation});
+  const uint32_t k = r.has_last ? r.last_index + 1 : 0;
+  const double previous_end = plan->gaze_evoked.empty()
+                                  ? -kInfinity
+                                  : plan->gaze_evoked.back().blink.end_s;
+  const std::optional<Blink> blink =
+      GazeEvokedBlinkOf(plan->seed, k, shift, previous_end);
+  if (blink) plan->gaze_evoked.push_back({k, *blink});
+  r.last_blink = blink;
+  ForbidShift(shift, kInfinity, blink ? &*blink : nullptr, plan);
+  plan->windows.push_back({r.cursor_s, kInfinity, r.fixation_s});
+  r.cursor_s = saved_cursor;
+  r.fixation_s = saved_fixation;
+  r.has_last = true;
+  r.last = shift;
+  r.last_index = k;
+}
+
+BlinkPlan MakeBlinkPlan(bool enabled, uint64_t seed,
+                        absl::Span<const BlinkShift> shifts) {
+  BlinkPlan plan = MakeEmptyBlinkPlan(enabled, seed);
+  for (const BlinkShift& s : shifts) AppendBlinkShift(s, &plan);
   return plan;
 }
 

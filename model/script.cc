@@ -17,6 +17,7 @@
 #include "headeye/model/limits.h"
 #include "headeye/model/numbers.h"
 #include "model/internal/blinks.h"
+#include "model/internal/check.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
 #include "model/internal/script_plan.h"
@@ -54,6 +55,43 @@ constexpr const FieldLimit& kEndTimeLimit = ScriptLimit(kEndTimeField);
 constexpr const FieldLimit& kFramesPerChunkLimit =
     ScriptLimit(kFramesPerChunkField);
 
+}  // namespace
+
+namespace internal {
+
+absl::Status ValidateScriptTarget(const GazeScript& script, size_t k) {
+  const GazeTarget& t = script.targets[k];
+  if (absl::Status s =
+          CheckField(kOnsetLimit, TargetFieldPath(k, kOnsetField), t.onset_s);
+      !s.ok()) {
+    return s;
+  }
+  if (k > 0 && !(t.onset_s > script.targets[k - 1].onset_s)) {
+    const std::string path = TargetFieldPath(k, kOnsetField);
+    return FieldStatus(
+        absl::InvalidArgumentError(absl::StrCat(
+            path, " must be greater than ", TargetFieldPath(k - 1, kOnsetField),
+            " (onsets strictly increasing); got ", FormatShortest(t.onset_s),
+            " after ", FormatShortest(script.targets[k - 1].onset_s))),
+        path);
+  }
+  for (const auto& [limit, field, value] :
+       {std::tuple{&kYawLimit, kYawField, t.yaw_deg},
+        std::tuple{&kPitchLimit, kPitchField, t.pitch_deg},
+        std::tuple{&kTargetDisplayTimeLimit, kDisplayTimeField,
+                   t.display_time_s}}) {
+    if (absl::Status s = CheckField(*limit, TargetFieldPath(k, field), value);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace internal
+
+namespace {
+
 absl::Status ValidateFields(const GazeScript& script,
                             const OculomotorRange& range,
                             double oculomotor_range_deg) {
@@ -64,31 +102,8 @@ absl::Status ValidateFields(const GazeScript& script,
     return s;
   }
   for (size_t k = 0; k < k_count; ++k) {
-    const GazeTarget& t = script.targets[k];
-    if (absl::Status s =
-            CheckField(kOnsetLimit, TargetFieldPath(k, kOnsetField), t.onset_s);
-        !s.ok()) {
+    if (absl::Status s = internal::ValidateScriptTarget(script, k); !s.ok()) {
       return s;
-    }
-    if (k > 0 && !(t.onset_s > script.targets[k - 1].onset_s)) {
-      const std::string path = TargetFieldPath(k, kOnsetField);
-      return FieldStatus(
-          absl::InvalidArgumentError(absl::StrCat(
-              path, " must be greater than ",
-              TargetFieldPath(k - 1, kOnsetField),
-              " (onsets strictly increasing); got ", FormatShortest(t.onset_s),
-              " after ", FormatShortest(script.targets[k - 1].onset_s))),
-          path);
-    }
-    for (const auto& [limit, field, value] :
-         {std::tuple{&kYawLimit, kYawField, t.yaw_deg},
-          std::tuple{&kPitchLimit, kPitchField, t.pitch_deg},
-          std::tuple{&kTargetDisplayTimeLimit, kDisplayTimeField,
-                     t.display_time_s}}) {
-      if (absl::Status s = CheckField(*limit, TargetFieldPath(k, field), value);
-          !s.ok()) {
-        return s;
-      }
     }
   }
 
@@ -741,6 +756,46 @@ absl::Status ValidateScriptFields(const GazeScript& script,
                         tables.oculomotor_range_deg);
 }
 
+absl::Status AppendScriptShift(const ModelTables& tables,
+                               ScriptPlanData* plan) {
+  const GazeScript& script = plan->script;
+  const size_t k = plan->shifts.size();
+  HEADEYE_CHECK(k < script.targets.size());
+  // Behaviour-spec 2.3/2.4: shift k starts from the pose shift k - 1 has at
+  // onset_k, evaluated once here.
+  // NATURAL carries the motion too (velocities, the soft limit's width).
+  GazePose pose = script.start;
+  Motion motion = RestMotion(pose);
+  if (k > 0) {
+    const ShiftPlan& previous = plan->shifts[k - 1];
+    const double tau = script.targets[k].onset_s - previous.onset_s;
+    Frame f;
+    EvaluateShift(previous, script.mode, plan->oculomotor_range, tau, &f);
+    pose = PoseOf(f);
+    if (script.mode == SynthesisMode::kNatural) {
+      motion = NaturalMotionAt(previous, tau);
+    }
+  }
+  absl::StatusOr<ShiftPlan> shift =
+      PlanShift(script, k, pose, motion, plan->oculomotor_range, tables);
+  if (!shift.ok()) return shift.status();
+  plan->shifts.push_back(*std::move(shift));
+  plan->onsets_s.push_back(script.targets[k].onset_s);
+
+  const ShiftPlan& s = plan->shifts.back();
+  BlinkShift b;
+  b.onset_s = s.onset_s;
+  b.next_onset_s = kInfinity;  // AppendBlinkShift takes it from the next.
+  const double head_start =
+      s.natural.head_braking ? 0.0 : s.head_movement.start_s;
+  b.first_motion_s = s.onset_s + std::min(s.eye_saccade.start_s, head_start);
+  b.saccade_start_s = s.onset_s + s.eye_saccade.start_s;
+  b.saccade_end_s = s.onset_s + s.eye_saccade.end_s;
+  b.amplitude_deg = s.amplitude_deg;
+  AppendBlinkShift(b, &plan->blinks);
+  return absl::OkStatus();
+}
+
 absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
                                           const ModelTables& tables) {
   if (absl::Status s = ValidateScriptFields(script, tables); !s.ok()) return s;
@@ -753,28 +808,13 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   plan.onsets_s.reserve(k_count);
   plan.shifts.reserve(k_count);
 
-  // Behaviour-spec 2.3/2.4: shift k starts from the pose shift k - 1 has at
-  // onset_k, evaluated once here.
-  // NATURAL carries the motion too (velocities, the soft limit's width).
-  GazePose pose = script.start;
-  Motion motion = RestMotion(pose);
-  const bool natural = script.mode == SynthesisMode::kNatural;
-  double implied_end = 0.0;
+  plan.blinks = MakeEmptyBlinkPlan(script.blinks, script.seed);
   for (size_t k = 0; k < k_count; ++k) {
-    if (k > 0) {
-      const ShiftPlan& previous = plan.shifts[k - 1];
-      const double tau = script.targets[k].onset_s - previous.onset_s;
-      Frame f;
-      EvaluateShift(previous, script.mode, range, tau, &f);
-      pose = PoseOf(f);
-      if (natural) motion = NaturalMotionAt(previous, tau);
-    }
-    absl::StatusOr<ShiftPlan> shift =
-        PlanShift(script, k, pose, motion, range, tables);
-    if (!shift.ok()) return shift.status();
-    plan.shifts.push_back(*std::move(shift));
-    plan.onsets_s.push_back(script.targets[k].onset_s);
-    implied_end = std::max(implied_end, plan.shifts.back().end_s);
+    if (absl::Status s = AppendScriptShift(tables, &plan); !s.ok()) return s;
+  }
+  double implied_end = 0.0;
+  for (const ShiftPlan& shift : plan.shifts) {
+    implied_end = std::max(implied_end, shift.end_s);
   }
 
   // Behaviour-spec 2.6.
@@ -794,25 +834,6 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   }
   plan.frame_count = static_cast<uint32_t>(frames);
 
-  std::vector<BlinkShift> blink_shifts;
-  if (script.blinks) {
-    blink_shifts.reserve(k_count);
-    for (size_t k = 0; k < k_count; ++k) {
-      const ShiftPlan& s = plan.shifts[k];
-      BlinkShift b;
-      b.onset_s = s.onset_s;
-      b.next_onset_s = k + 1 < k_count ? plan.onsets_s[k + 1] : kInfinity;
-      const double head_start =
-          s.natural.head_braking ? 0.0 : s.head_movement.start_s;
-      b.first_motion_s =
-          s.onset_s + std::min(s.eye_saccade.start_s, head_start);
-      b.saccade_start_s = s.onset_s + s.eye_saccade.start_s;
-      b.saccade_end_s = s.onset_s + s.eye_saccade.end_s;
-      b.amplitude_deg = s.amplitude_deg;
-      blink_shifts.push_back(b);
-    }
-  }
-  plan.blinks = MakeBlinkPlan(script.blinks, script.seed, blink_shifts);
   return plan;
 }
 

@@ -20,6 +20,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "absl/functional/function_ref.h"
@@ -123,8 +124,12 @@ double GazeBlinkProbability(double amplitude_deg);
 //
 // Resting rate about 15 per minute (10-20: Doughty 2001). Fixation time runs
 // only while a spontaneous blink may start: not in a saccade, not within
-// kBlinkMaxDurationS before one (so a blink that starts is fully open before
-// the next saccade), and not over a gaze-evoked blink or just before it. It
+// kBlinkMaxDurationS before one once its shift's onset has passed (so a
+// blink that starts after the onset is fully open before the saccade), and
+// likewise not over a gaze-evoked blink or just before it. The planner never
+// looks ahead (behaviour-spec 2.9): nothing is forbidden before a shift's
+// onset, so a blink that started before it runs on, and the frames before
+// an onset do not depend on that target or any later one. It
 // is cut into slots of kSpontaneousSlotS = 4 s, 15 per minute; slot j holds
 // one blink at fixation time 4 j + 0.5 + 3 u, u = the slot's position draw,
 // so consecutive spontaneous blinks are 1-7 s of fixation time apart (mean
@@ -148,8 +153,9 @@ struct FixationWindow {
 // clock (seconds).
 struct BlinkShift {
   double onset_s = 0.0;
-  // The next target's onset (+infinity for the last): a shift's saccade and
-  // its blink end there at the latest.
+  // The next target's onset (+infinity for the last): a shift's saccade
+  // ends there at the latest, and its blink must start before it. Read by
+  // MakeBlinkPlan only; AppendBlinkShift takes it from the next shift.
   double next_onset_s = 0.0;
   // The earlier of the eye's saccade onset and the head's movement onset.
   double first_motion_s = 0.0;
@@ -177,10 +183,38 @@ struct BlinkPlan {
   std::vector<GazeEvokedBlink> gaze_evoked;
   // In increasing start_s, disjoint, positive lengths; at least one.
   std::vector<FixationWindow> windows;
+
+  // Where AppendBlinkShift resumes: the last shift (whose saccade the next
+  // onset may cut and whose blink it may drop), and the windows and the
+  // sweep's state (the end of the forbidden time so far and the fixation
+  // time there) from before the last shift's forbidden stretches.
+  struct Resume {
+    bool has_last = false;
+    BlinkShift last;
+    uint32_t last_index = 0;
+    // The last shift's gaze-evoked blink, the last of gaze_evoked, if it
+    // has one.
+    std::optional<Blink> last_blink;
+    size_t windows = 0;
+    double cursor_s = 0.0;
+    double fixation_s = 0.0;
+  };
+  Resume resume;
 };
 
-// Plans the blinks of a script whose shifts are `shifts` (in onset order).
-// O(K log K) time and O(K) memory for K shifts.
+// An empty plan (no shifts yet): one window from 0 on when enabled.
+BlinkPlan MakeEmptyBlinkPlan(bool enabled, uint64_t seed);
+
+// Extends `plan` by the script's next shift, whose onset_s is greater than
+// every earlier shift's (its next_onset_s is ignored: +infinity until a
+// further shift is appended). Only the plan from the new shift's onset on
+// changes, and the result equals MakeBlinkPlan over all the shifts. O(1)
+// amortized time and memory.
+void AppendBlinkShift(const BlinkShift& shift, BlinkPlan* plan);
+
+// Plans the blinks of a script whose shifts are `shifts` (in onset order):
+// MakeEmptyBlinkPlan, then AppendBlinkShift for each. O(K) time and memory
+// for K shifts.
 BlinkPlan MakeBlinkPlan(bool enabled, uint64_t seed,
                         absl::Span<const BlinkShift> shifts);
 

@@ -12,6 +12,7 @@
 #ifndef HEADEYE_MODEL_INTERNAL_SCRIPT_PLAN_H_
 #define HEADEYE_MODEL_INTERNAL_SCRIPT_PLAN_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -166,6 +167,21 @@ struct ScriptPlanData {
 // (which needs the plan): ValidateGazeScript's first checks, cheap, O(K).
 absl::Status ValidateScriptFields(const GazeScript& script,
                                   const ModelTables& tables);
+
+// The checks of script.targets[k] alone (ValidateFields' per-target
+// rows: onset range and increase over target k - 1, yaw, pitch, display
+// time), INVALID_ARGUMENT naming targets[k]'s field.
+absl::Status ValidateScriptTarget(const GazeScript& script, size_t k);
+
+// Plans shift k = plan->shifts.size() of plan->script.targets (k below
+// their count, the target validated) from the state shift k - 1 has at
+// onset_k, and extends the blinks: everything PlanScript does per target,
+// without touching shifts 0..k-1 or anything before onset_k (behaviour-spec
+// 2.9). end_time_s and frame_count are left to the caller. A shift whose
+// display time is 0 reads the next target's onset, so a script extended
+// this way gives PlanScript's frames only if its targets' display times
+// are set (the last one's 0 is 2.0 either way).
+absl::Status AppendScriptShift(const ModelTables& tables, ScriptPlanData* plan);
 
 // Validates and plans `script` (ValidateGazeScript's errors).
 absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,

@@ -19,6 +19,8 @@ add_executable(headeye_model_test
   script_blinks_test.cc
   script_natural_test.cc
   script_scale_test.cc
+  script_causality_test.cc
+  live_clip_test.cc
   extreme_tables_test.cc
   clip_test.cc
 )

@@ -4,9 +4,10 @@
 // Eyelids and blinks (behaviour-spec section 3): the generator against its
 // published outputs, the closure worked by hand, gaze-evoked probability by
 // amplitude band over many seeded shifts, the spontaneous rate over a long
-// fixation, no blink starting in a saccade (and no spontaneous one
-// overlapping one), closing/hold/opening durations measured from frames,
-// closure continuous in [0, 1], and the same seed giving the same frames.
+// fixation, no blink starting in a saccade (a spontaneous one running into
+// one only if it started before that shift's onset), closing/hold/opening
+// durations measured from frames, closure continuous in [0, 1], and the same
+// seed giving the same frames.
 
 #include <algorithm>
 #include <cmath>
@@ -242,8 +243,11 @@ GazeScript Busy(uint64_t seed) {
   return s;
 }
 
-TEST(SpontaneousTest, NoBlinkStartsInASaccadeAndNoSpontaneousOneOverlapsOne) {
-  int spontaneous = 0, gaze = 0;
+// No blink starts in a saccade, and a spontaneous blink overlaps a saccade
+// only when it started before that shift's onset, before the planner knew
+// of the shift (behaviour-spec 3.2 and 2.9): it runs on.
+TEST(SpontaneousTest, NoBlinkStartsInASaccadeAndOnlyEarlierOnesRunIntoOne) {
+  int spontaneous = 0, gaze = 0, run_on = 0;
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     for (SynthesisMode mode :
          {SynthesisMode::kGazeLocked, SynthesisMode::kPaper,
@@ -258,18 +262,29 @@ TEST(SpontaneousTest, NoBlinkStartsInASaccadeAndNoSpontaneousOneOverlapsOne) {
       }
       for (const Blink& b :
            SpontaneousBlinksBetween(plan.blinks, 0.0, plan.end_time_s)) {
-        // Sampled every 0.5 ms over the whole blink, ends included.
+        ASSERT_NE(EvaluateScriptAt(plan, b.start_s).eye_phase,
+                  EyePhase::kSaccade);
+        const uint32_t k = EvaluateScriptAt(plan, b.start_s).target_index;
+        // Sampled every 0.5 ms over the whole blink, ends included: in a
+        // saccade only of a later shift.
+        bool ran_on = false;
         for (double t = b.start_s; t <= b.end_s + 1e-12; t += 0.0005) {
-          ASSERT_NE(EvaluateScriptAt(plan, std::min(t, b.end_s)).eye_phase,
-                    EyePhase::kSaccade)
-              << "spontaneous blink at " << b.start_s;
+          const Frame f = EvaluateScriptAt(plan, std::min(t, b.end_s));
+          if (f.eye_phase == EyePhase::kSaccade) {
+            ASSERT_GT(f.target_index, k)
+                << "spontaneous blink at " << b.start_s;
+            ASSERT_LT(b.start_s, s.targets[f.target_index].onset_s);
+            ran_on = true;
+          }
         }
+        run_on += ran_on;
         ++spontaneous;
       }
     }
   }
   EXPECT_GT(spontaneous, 100);
   EXPECT_GT(gaze, 1000);
+  EXPECT_GT(run_on, 0);
 }
 
 // Durations measured on 1000 fps frames, one blink after another.
