@@ -4,11 +4,18 @@
 #include "headeye/model/live.h"
 
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "absl/strings/cord.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 #include "headeye/model/limits.h"
+#include "headeye/model/numbers.h"
+#include "headeye/model/request.h"
 #include "model/internal/blinks.h"
 #include "model/internal/check.h"
 #include "model/internal/pitch.h"
@@ -116,5 +123,246 @@ Frame LiveClip::EvaluateFrame(uint32_t index) const {
   HEADEYE_CHECK(index < impl_->plan.frame_count);
   return internal::EvaluateScriptFrame(impl_->plan, index);
 }
+
+// --- LiveSession -------------------------------------------------------------
+
+namespace {
+
+absl::Status WithField(absl::Status status, const std::string& path) {
+  status.SetPayload(kFieldPayloadUrl, absl::Cord(path));
+  return status;
+}
+
+// `status` (about a script's field `path`) as about the input's field
+// `to`, its message naming `to` where it named `path` (prefix: the part
+// of `path` that is replaced, the whole path if empty), and the character.
+absl::Status Renamed(const absl::Status& status, const std::string& from,
+                     const std::string& to, uint32_t id) {
+  const auto payload = status.GetPayload(kFieldPayloadUrl);
+  const std::string path = payload ? std::string(*payload) : "";
+  std::string new_path = to;
+  if (!from.empty() && path.rfind(from, 0) == 0) {
+    new_path = to + path.substr(from.size());
+  } else if (from.empty() && !path.empty()) {
+    new_path = to + "." + path;
+  }
+  std::string message(status.message());
+  if (!path.empty()) {
+    message = absl::StrReplaceAll(message, {{path, new_path}});
+  }
+  return WithField(absl::Status(status.code(),
+                                absl::StrCat(message, " (character ", id, ")")),
+                   new_path);
+}
+
+absl::Status Invalid(const std::string& path, const std::string& message) {
+  return WithField(absl::InvalidArgumentError(message), path);
+}
+absl::Status Exhausted(const std::string& path, const std::string& message) {
+  return WithField(absl::ResourceExhaustedError(message), path);
+}
+
+}  // namespace
+
+struct LiveSession::Impl {
+  struct Character {
+    double start_s = 0.0;
+    LiveClip clip;
+    uint32_t next = 0;  // Frames taken.
+  };
+  std::map<uint32_t, Character> characters;
+  double clock_s = 0.0;
+  bool started = false;
+  size_t targets = 0;
+  std::vector<Frame> scratch;
+
+  // One past the last frame of `c` due at `clock`: frame i is due once
+  // start_s + i / fps <= clock (i / fps is frame i's time_s, to the bit).
+  static uint32_t DueEnd(const Character& c, double clock) {
+    const double fps = c.clip.fps();
+    const uint32_t n = c.clip.frame_count();
+    if (!(c.start_s <= clock)) return c.next;
+    const auto due = [&](uint32_t i) {
+      return c.start_s + static_cast<double>(i) / fps <= clock;
+    };
+    double x = std::floor((clock - c.start_s) * fps);
+    x = std::min(std::max(x, 0.0), static_cast<double>(n - 1));
+    uint32_t i = static_cast<uint32_t>(x);
+    while (i + 1 < n && due(i + 1)) ++i;
+    while (i > 0 && !due(i)) --i;
+    return std::max(c.next, i + 1);
+  }
+
+  size_t Due(double clock) const {
+    size_t total = 0;
+    for (const auto& [id, c] : characters) total += DueEnd(c, clock) - c.next;
+    return total;
+  }
+};
+
+LiveSession::LiveSession() : impl_(std::make_unique<Impl>()) {}
+LiveSession::LiveSession(LiveSession&&) noexcept = default;
+LiveSession& LiveSession::operator=(LiveSession&&) noexcept = default;
+LiveSession::~LiveSession() = default;
+
+absl::Status LiveSession::Apply(const LiveInput& input) {
+  Impl& s = *impl_;
+  const double clock = s.clock_s;
+  if (!s.started && input.add.empty()) {
+    return Invalid("add",
+                   "the session's first input must add at least one "
+                   "character (add is empty)");
+  }
+  s.started = true;
+  for (size_t i = 0; i < input.add.size(); ++i) {
+    const LiveCharacter& a = input.add[i];
+    const std::string at = absl::StrCat("add[", i, "]");
+    if (s.characters.count(a.id) != 0) {
+      return Invalid(absl::StrCat(at, ".id"),
+                     absl::StrCat(at, ".id ", a.id,
+                                  " is already in the session (ids are "
+                                  "unique while present)"));
+    }
+    if (s.characters.size() >= kMaxLiveCharacters) {
+      return Exhausted(
+          "add",
+          absl::StrCat("a session holds at most ", kMaxLiveCharacters,
+                       " characters at once; ", at, " would be one more"));
+    }
+    if (!(a.start_s >= clock && a.start_s <= kMaxLiveClockS)) {
+      return Invalid(
+          absl::StrCat(at, ".start_s"),
+          absl::StrCat(at, ".start_s must be in [the session clock, ",
+                       FormatShortest(kMaxLiveClockS), "] = [",
+                       FormatShortest(clock), ", ",
+                       FormatShortest(kMaxLiveClockS), "] seconds; got ",
+                       FormatShortest(a.start_s)));
+    }
+    if (s.targets + a.script.targets.size() > kMaxLiveSessionTargets) {
+      return Exhausted(
+          "add",
+          absl::StrCat("a session holds at most ", kMaxLiveSessionTargets,
+                       " targets in all; ", at, " would pass it"));
+    }
+    absl::StatusOr<LiveClip> clip = a.tables != nullptr
+                                        ? LiveClip::Make(a.script, a.tables)
+                                        : LiveClip::Make(a.script);
+    if (!clip.ok()) {
+      return Renamed(clip.status(), "", absl::StrCat(at, ".script"), a.id);
+    }
+    s.targets += a.script.targets.size();
+    s.characters.emplace(a.id, Impl::Character{a.start_s, *std::move(clip)});
+  }
+  for (size_t i = 0; i < input.events.size(); ++i) {
+    const LiveEvent& e = input.events[i];
+    const std::string at = absl::StrCat("events[", i, "]");
+    const auto it = s.characters.find(e.id);
+    if (it == s.characters.end()) {
+      return Invalid(
+          absl::StrCat(at, ".id"),
+          absl::StrCat(at, ".id ", e.id, " is not a character of the session"));
+    }
+    Impl::Character& c = it->second;
+    const double onset = e.target.onset_s;
+    const std::string onset_path = absl::StrCat(at, ".target.onset_s");
+    // Behaviour-spec 6.1: only the future may change. A frame at or after
+    // the onset must not have been taken (frame i has time_s i / fps).
+    if (std::isfinite(onset) &&
+        (!(c.start_s + onset >= clock) ||
+         (c.next > 0 &&
+          !(onset > static_cast<double>(c.next - 1) / c.clip.fps())))) {
+      return Invalid(
+          onset_path,
+          absl::StrCat(onset_path, " is in the past: ", FormatShortest(onset),
+                       " s on the character's clock is session time ",
+                       FormatShortest(c.start_s + onset),
+                       ", before the session clock ", FormatShortest(clock),
+                       " or at a frame already sent (character ", e.id, ")"));
+    }
+    if (s.targets + 1 > kMaxLiveSessionTargets) {
+      return Exhausted(
+          "events",
+          absl::StrCat("a session holds at most ", kMaxLiveSessionTargets,
+                       " targets in all; ", at, " would pass it"));
+    }
+    const size_t k = c.clip.target_count();
+    if (absl::Status st = c.clip.Append(e.target); !st.ok()) {
+      return Renamed(st, absl::StrCat(kTargetsField, "[", k, "]"),
+                     absl::StrCat(at, ".target"), e.id);
+    }
+    ++s.targets;
+  }
+  for (size_t i = 0; i < input.remove.size(); ++i) {
+    const auto it = s.characters.find(input.remove[i]);
+    if (it == s.characters.end()) {
+      const std::string at = absl::StrCat("remove[", i, "]");
+      return Invalid(at, absl::StrCat(at, " ", input.remove[i],
+                                      " is not a character of the session"));
+    }
+    s.targets -= it->second.clip.target_count();
+    s.characters.erase(it);
+  }
+  const double to = input.advance_to_s;
+  if (!(to >= clock)) {
+    return Invalid(
+        "advance_to_s",
+        absl::StrCat("advance_to_s must not go back: the clock is ",
+                     FormatShortest(clock), " s; got ", FormatShortest(to)));
+  }
+  if (!(to <= kMaxLiveClockS)) {
+    return Exhausted(
+        "advance_to_s",
+        absl::StrCat("a session lasts at most ", FormatShortest(kMaxLiveClockS),
+                     " s of clock; advance_to_s ", FormatShortest(to),
+                     " is past it"));
+  }
+  const size_t due = s.Due(to);
+  if (due > kMaxLiveFramesPerAdvance) {
+    return Exhausted(
+        "advance_to_s",
+        absl::StrCat("advance_to_s ", FormatShortest(to), " would make ", due,
+                     " frames due at once; at most ", kMaxLiveFramesPerAdvance,
+                     " are: advance in smaller steps"));
+  }
+  s.clock_s = to;
+  return absl::OkStatus();
+}
+
+size_t LiveSession::TakeDue(
+    absl::FunctionRef<void(uint32_t id, absl::Span<const Frame> frames)>
+        visit) {
+  Impl& s = *impl_;
+  size_t total = 0;
+  for (auto it = s.characters.begin(); it != s.characters.end();) {
+    Impl::Character& c = it->second;
+    const uint32_t end = Impl::DueEnd(c, s.clock_s);
+    if (end > c.next) {
+      const uint32_t count = end - c.next;
+      if (s.scratch.size() < count) s.scratch.resize(count);
+      const absl::Span<Frame> frames(s.scratch.data(), count);
+      if (count == 1) {
+        frames[0] = c.clip.EvaluateFrame(c.next);
+      } else {
+        c.clip.Evaluate(c.next, frames);
+      }
+      visit(it->first, frames);
+      c.next = end;
+      total += count;
+    }
+    // Behaviour-spec 6.3: a character ends at its clip's end.
+    if (c.next == c.clip.frame_count()) {
+      s.targets -= c.clip.target_count();
+      it = s.characters.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return total;
+}
+
+double LiveSession::clock_s() const { return impl_->clock_s; }
+size_t LiveSession::character_count() const { return impl_->characters.size(); }
+size_t LiveSession::target_count() const { return impl_->targets; }
+size_t LiveSession::frames_due() const { return impl_->Due(impl_->clock_s); }
 
 }  // namespace headeye

@@ -21,6 +21,7 @@ add_executable(headeye_model_test
   script_scale_test.cc
   script_causality_test.cc
   live_clip_test.cc
+  live_session_test.cc
   extreme_tables_test.cc
   clip_test.cc
 )

@@ -31,7 +31,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
@@ -92,6 +94,99 @@ class LiveClip {
  private:
   explicit LiveClip(std::unique_ptr<internal::LiveClipImpl> impl);
   std::unique_ptr<internal::LiveClipImpl> impl_;
+};
+
+// --- Live sessions (behaviour-spec section 6) --------------------------------
+//
+// Many characters driven by one clock, the game's. The caller applies the
+// session's inputs in order (each adds characters, gives them new targets,
+// removes some, then moves the clock on) and takes the frames that have
+// become due: a character's frame i once the clock reaches
+// start_s + i / fps, in order, never ahead of the clock. Each character's
+// frames are those of Clip::Make on the script it amounts to (LiveClip),
+// however the inputs were split, as long as every target arrives before
+// the clock reaches its onset. Frames depend only on the inputs.
+
+// At most this many characters at once in a session.
+inline constexpr size_t kMaxLiveCharacters = 10000;
+// A session's clock ends here, seconds.
+inline constexpr double kMaxLiveClockS = 3600.0;
+// At most this many frames become due in one input (a game advances every
+// tick; a long jump with many characters must be cut into steps), so the
+// answer to one advance stays a bounded message.
+inline constexpr size_t kMaxLiveFramesPerAdvance = 131072;
+// At most this many targets in a session in all (its characters' scripts'
+// and events'), which bounds its memory: about 1 KB a target.
+inline constexpr size_t kMaxLiveSessionTargets = 1000000;
+
+struct LiveCharacter {
+  // Unique among the characters present.
+  uint32_t id = 0;
+  // Session time of the character's frame 0, seconds: finite, >= the clock
+  // when it is added, <= kMaxLiveClockS.
+  double start_s = 0.0;
+  // As LiveClip::Make's (targets may be empty).
+  GazeScript script = {};
+  // The model to plan with; nullptr = DefaultModelTables().
+  std::shared_ptr<const ModelTables> tables = nullptr;
+};
+
+struct LiveEvent {
+  uint32_t id = 0;  // A character present.
+  // onset_s on the character's clock (seconds since its start_s), after
+  // its last target's onset and no earlier than the session clock; no
+  // frame at or after it may have been taken yet.
+  GazeTarget target = {};
+};
+
+struct LiveInput {
+  std::vector<LiveCharacter> add = {};
+  std::vector<LiveEvent> events = {};  // This input's additions included.
+  std::vector<uint32_t> remove = {};
+  // The clock, seconds: finite, non-decreasing, <= kMaxLiveClockS.
+  double advance_to_s = 0.0;
+};
+
+class LiveSession {
+ public:
+  LiveSession();
+  LiveSession(LiveSession&&) noexcept;
+  LiveSession& operator=(LiveSession&&) noexcept;
+  ~LiveSession();
+
+  // Applies `input`: its additions, events and removals in that order, then
+  // the clock. Errors name the input's field: INVALID_ARGUMENT for a first
+  // input without `add`, a duplicate ("add[i].id") or unknown
+  // ("events[i].id", "remove[i]") id, an invalid script
+  // ("add[i].script.fps") or target ("events[i].target.yaw_deg"), an event
+  // in the past ("events[i].target.onset_s"), a clock going back or not
+  // finite ("advance_to_s"); RESOURCE_EXHAUSTED for more than
+  // kMaxLiveCharacters characters or kMaxLiveSessionTargets targets
+  // ("add", "events"), a clock past kMaxLiveClockS or more than
+  // kMaxLiveFramesPerAdvance frames due at once ("advance_to_s"). After an
+  // error the session is to be ended: what the input changed before it is
+  // not undone. The frames taken before stay valid.
+  absl::Status Apply(const LiveInput& input);
+
+  // Calls visit(id, frames) for every character that has frames due and
+  // not yet taken, in increasing id, with those frames (consecutive,
+  // continuing the character's previous ones; the span lives until visit
+  // returns), and counts them taken. A character whose last frame has been
+  // taken leaves the session (its id may be added again). Returns the
+  // number of frames.
+  size_t TakeDue(
+      absl::FunctionRef<void(uint32_t id, absl::Span<const Frame> frames)>
+          visit);
+
+  double clock_s() const;
+  size_t character_count() const;
+  size_t target_count() const;
+  // Frames due and not yet taken.
+  size_t frames_due() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace headeye
