@@ -4,6 +4,7 @@
 find_package(gRPC CONFIG REQUIRED)
 add_library(headeye_client
   health.cc
+  live_session.cc
   local_client.cc
   remote_client.cc
 )

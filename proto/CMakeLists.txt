@@ -96,7 +96,7 @@ endif()
 
 # Conversions between headeye.v1 and the model, shared by server and client
 # (internal: exported only because the static client library links it).
-add_library(headeye_wire wire.cc frame_encoder.cc)
+add_library(headeye_wire wire.cc frame_encoder.cc live_wire.cc)
 add_library(headeye::wire ALIAS headeye_wire)
 set_target_properties(headeye_wire PROPERTIES EXPORT_NAME wire)
 target_include_directories(headeye_wire PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -7,6 +7,7 @@ find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
 find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
 
 add_library(headeye_server
+  live_stream.cc
   log.cc
   metrics.cc
   model_registry.cc

@@ -85,9 +85,11 @@ absl::string_view MethodName(Method method) {
     case Method::kPlan:
       return "Plan";
     case Method::kSynthesizeScript:
+      return "SynthesizeScript";
+    case Method::kLive:
       break;
   }
-  return "SynthesizeScript";
+  return "Live";
 }
 
 void Metrics::CallStarted(Method method) {
@@ -205,6 +207,19 @@ void Metrics::LogLinesDropped(uint64_t lines) {
   log_lines_dropped_.fetch_add(lines, std::memory_order_relaxed);
 }
 
+void Metrics::LiveCharacters(int64_t delta) {
+  live_characters_.fetch_add(delta, std::memory_order_relaxed);
+}
+
+void Metrics::LiveEvents(uint64_t events) {
+  live_events_.fetch_add(events, std::memory_order_relaxed);
+}
+
+void Metrics::LiveFramesSent(uint64_t frames, size_t bytes) {
+  live_frames_.fetch_add(frames, std::memory_order_relaxed);
+  FramesSent(frames, bytes);
+}
+
 void Metrics::ConnectionAccepted() {
   connections_accepted_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -297,6 +312,24 @@ std::string Metrics::Render() const {
                       EscapeLabel(client), "\"} ", n, "\n");
     }
   }
+  Header(&out, "headeye_live_sessions", "gauge",
+         "Live sessions running now (as headeye_calls_in_flight's Live).");
+  absl::StrAppend(&out, "headeye_live_sessions ",
+                  in_flight_[static_cast<int>(Method::kLive)].load(
+                      std::memory_order_relaxed),
+                  "\n");
+  Header(&out, "headeye_live_characters", "gauge",
+         "Characters in the Live sessions running now.");
+  absl::StrAppend(&out, "headeye_live_characters ",
+                  live_characters_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_live_events_total", "counter",
+         "Targets added to Live sessions' characters (events applied).");
+  absl::StrAppend(&out, "headeye_live_events_total ",
+                  live_events_.load(std::memory_order_relaxed), "\n");
+  Header(&out, "headeye_live_frames_total", "counter",
+         "Frames sent in LiveOutputs (also in headeye_frames_sent_total).");
+  absl::StrAppend(&out, "headeye_live_frames_total ",
+                  live_frames_.load(std::memory_order_relaxed), "\n");
   Header(&out, "headeye_log_lines_dropped_total", "counter",
          "Log lines about refused calls dropped by the rate limit.");
   absl::StrAppend(&out, "headeye_log_lines_dropped_total ",

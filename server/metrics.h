@@ -56,8 +56,13 @@ struct mg_connection;
 
 namespace headeye::server {
 
-enum class Method { kSynthesize = 0, kPlan = 1, kSynthesizeScript = 2 };
-inline constexpr int kMethodCount = 3;
+enum class Method {
+  kSynthesize = 0,
+  kPlan = 1,
+  kSynthesizeScript = 2,
+  kLive = 3
+};
+inline constexpr int kMethodCount = 4;
 absl::string_view MethodName(Method method);
 
 class Metrics {
@@ -90,6 +95,9 @@ class Metrics {
   // A call refused by a limit ("max_calls_total", "max_frames_per_call").
   void LimitRejected(absl::string_view limit);
   void LogLinesDropped(uint64_t lines);
+  // Live sessions: characters joining (+) or leaving (-), events applied.
+  void LiveCharacters(int64_t delta);
+  void LiveEvents(uint64_t events);
   // The server's accept loop: a connection taken, or accept() put off
   // because no descriptor (or buffer) was free.
   void ConnectionAccepted();
@@ -107,6 +115,17 @@ class Metrics {
   uint64_t stalled_streams() const {
     return stalled_streams_.load(std::memory_order_relaxed);
   }
+  int64_t live_characters() const {
+    return live_characters_.load(std::memory_order_relaxed);
+  }
+  uint64_t live_events() const {
+    return live_events_.load(std::memory_order_relaxed);
+  }
+  uint64_t live_frames() const {
+    return live_frames_.load(std::memory_order_relaxed);
+  }
+  // A LiveOutput of `frames` frames, `bytes` bytes (FramesSent as well).
+  void LiveFramesSent(uint64_t frames, size_t bytes);
 
   // Distinct client labels of client_refusals_total; more are "other", so
   // that clients picking new addresses cannot grow the metrics unbounded.
@@ -141,6 +160,9 @@ class Metrics {
   std::atomic<uint64_t> frames_sent_{0};
   std::atomic<uint64_t> bytes_sent_{0};
   std::atomic<uint64_t> log_lines_dropped_{0};
+  std::atomic<int64_t> live_characters_{0};
+  std::atomic<uint64_t> live_events_{0};
+  std::atomic<uint64_t> live_frames_{0};
   std::atomic<uint64_t> connections_accepted_{0};
   std::atomic<uint64_t> accept_postponed_{0};
   // Rare events (refusals): a map under a mutex is cheap enough.

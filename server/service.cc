@@ -22,6 +22,7 @@
 #include "headeye/model/script.h"
 #include "proto/wire.h"
 #include "server/clip_stream.h"
+#include "server/live_stream.h"
 #include "spdlog/spdlog.h"
 
 namespace headeye::server {
@@ -533,6 +534,13 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(wire::ToGrpcStatus(status));
   return reactor;
+}
+
+grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>*
+HeadEyeServiceImpl::Live(grpc::CallbackServerContext* context) {
+  auto* stream = new LiveStream(this, context);
+  stream->Start();
+  return stream;
 }
 
 grpc::ServerUnaryReactor* HeadEyeServiceImpl::ListModels(

@@ -110,7 +110,8 @@ using HeadEyeRawService = v1::HeadEyeService::WithRawCallbackMethod_Synthesize<
     v1::HeadEyeService::WithRawCallbackMethod_Plan<
         v1::HeadEyeService::WithRawCallbackMethod_SynthesizeScript<
             v1::HeadEyeService::WithCallbackMethod_ListModels<
-                v1::HeadEyeService::Service>>>>;
+                v1::HeadEyeService::WithRawCallbackMethod_Live<
+                    v1::HeadEyeService::Service>>>>>;
 
 class HeadEyeServiceImpl final : public HeadEyeRawService {
  public:
@@ -146,6 +147,12 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
                                  const grpc::ByteBuffer* request,
                                  grpc::ByteBuffer* response) override;
 
+  // A live session (LiveStream, live_stream.h): one LiveInput read at a
+  // time, each answered by one LiveOutput before the next is read. Counted
+  // against max_calls_total and the client's share like a stream.
+  grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* Live(
+      grpc::CallbackServerContext* context) override;
+
   // Every model of the registry, in its order. Not counted against
   // max_calls_total: it reads a fixed list and never fails.
   grpc::ServerUnaryReactor* ListModels(
@@ -176,6 +183,7 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
  private:
   template <typename Encoding>
   friend class ClipStream;
+  friend class LiveStream;
 
   // The Clip a call streams, made against the tables of the model `model`
   // names (NOT_FOUND naming it when not loaded), its refusals in the

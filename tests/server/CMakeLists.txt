@@ -36,3 +36,8 @@ foreach(suite logs server quota)
     SOURCES hostile_${suite}_test.cc
     LIBS headeye_server headeye::wire headeye_health_proto)
 endforeach()
+# Live sessions on the real binary: remote = local = SynthesizeScript, the
+# error rows, flow control, 10,000 characters, SIGTERM and rebuilding.
+headeye_test(headeye_live_service_test LABEL server
+  SOURCES live_service_test.cc
+  LIBS headeye_server headeye::client headeye::wire headeye_health_proto)

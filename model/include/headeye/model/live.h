@@ -112,9 +112,10 @@ inline constexpr size_t kMaxLiveCharacters = 10000;
 // A session's clock ends here, seconds.
 inline constexpr double kMaxLiveClockS = 3600.0;
 // At most this many frames become due in one input (a game advances every
-// tick; a long jump with many characters must be cut into steps), so the
-// answer to one advance stays a bounded message.
-inline constexpr size_t kMaxLiveFramesPerAdvance = 131072;
+// tick; a long jump with many characters must be cut into steps), so that
+// the answer to one advance stays under 4 MiB (a frame is at most 174 bytes
+// on the wire), gRPC's default limit for a message a client receives.
+inline constexpr size_t kMaxLiveFramesPerAdvance = 20000;
 // At most this many targets in a session in all (its characters' scripts'
 // and events'), which bounds its memory: about 1 KB a target.
 inline constexpr size_t kMaxLiveSessionTargets = 1000000;

@@ -1,0 +1,125 @@
+// Copyright 2026 The headeye Authors.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "proto/live_wire.h"
+
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "proto/frame_encoder.h"
+#include "proto/wire.h"
+
+namespace headeye::wire {
+namespace {
+
+// Protobuf's wire types of the fields written here.
+constexpr int kWireVarint = 0;
+constexpr int kWireFixed64 = 1;
+constexpr int kWireLength = 2;
+
+void PutVarint(uint64_t value, std::string* out) {
+  while (value >= 0x80) {
+    out->push_back(static_cast<char>(value | 0x80));
+    value >>= 7;
+  }
+  out->push_back(static_cast<char>(value));
+}
+
+void PutTag(int field, int wire_type, std::string* out) {
+  PutVarint(static_cast<uint64_t>((field << 3) | wire_type), out);
+}
+
+// One target through a script, so that it is read as a script's target is.
+GazeTarget TargetToModel(const v1::GazeTarget& proto) {
+  v1::GazeScript script;
+  *script.add_targets() = proto;
+  return std::move(ToModel(script).targets[0]);
+}
+
+}  // namespace
+
+LiveInput ToModel(const v1::LiveInput& proto) {
+  LiveInput input;
+  input.add.reserve(proto.add_size());
+  for (const v1::LiveCharacter& c : proto.add()) {
+    input.add.push_back(
+        {.id = c.id(), .start_s = c.start_s(), .script = ToModel(c.script())});
+  }
+  input.events.reserve(proto.events_size());
+  for (const v1::LiveEvent& e : proto.events()) {
+    input.events.push_back({.id = e.id(), .target = TargetToModel(e.target())});
+  }
+  input.remove.assign(proto.remove().begin(), proto.remove().end());
+  input.advance_to_s = proto.advance_to_s();
+  return input;
+}
+
+const std::string& LiveModelOf(const v1::LiveInput& proto, int i) {
+  return proto.add(i).script().model();
+}
+
+v1::LiveInput LiveInputToProto(const LiveInput& input,
+                               const std::vector<std::string>& models) {
+  v1::LiveInput proto;
+  for (size_t i = 0; i < input.add.size(); ++i) {
+    const LiveCharacter& c = input.add[i];
+    v1::LiveCharacter* add = proto.add_add();
+    add->set_id(c.id);
+    add->set_start_s(c.start_s);
+    *add->mutable_script() = ScriptToProto(
+        c.script, 0, 0, i < models.size() ? models[i] : std::string());
+  }
+  for (const LiveEvent& e : input.events) {
+    v1::LiveEvent* event = proto.add_events();
+    event->set_id(e.id);
+    GazeScript one;
+    one.targets = {e.target};
+    *event->mutable_target() = ScriptToProto(one, 0).targets(0);
+  }
+  for (uint32_t id : input.remove) proto.add_remove(id);
+  proto.set_advance_to_s(input.advance_to_s);
+  return proto;
+}
+
+void CharacterFramesToProto(uint32_t id, absl::Span<const Frame> frames,
+                            v1::LiveOutput* proto) {
+  v1::CharacterFrames* c = proto->add_characters();
+  c->set_id(id);
+  for (const Frame& f : frames) FrameToProto(f, c->add_frames());
+}
+
+void LiveOutputEncoder::Add(uint32_t id, absl::Span<const Frame> frames) {
+  // CharacterFrames: id (left out when 0, as proto3 does), then each frame
+  // as a length-delimited field 2.
+  character_.clear();
+  if (id != 0) {
+    PutTag(1, kWireVarint, &character_);
+    PutVarint(id, &character_);
+  }
+  char frame[kMaxFrameBytes];
+  for (const Frame& f : frames) {
+    const size_t n = EncodeFrame(f, frame);
+    PutTag(2, kWireLength, &character_);
+    PutVarint(n, &character_);
+    character_.append(frame, n);
+  }
+  PutTag(1, kWireLength, &bytes_);
+  PutVarint(character_.size(), &bytes_);
+  bytes_.append(character_);
+}
+
+const std::string& LiveOutputEncoder::Finish(double advanced_to_s) {
+  uint64_t bits;
+  std::memcpy(&bits, &advanced_to_s, sizeof bits);
+  if (bits != 0) {
+    PutTag(2, kWireFixed64, &bytes_);
+    for (int i = 0; i < 8; ++i) {
+      bytes_.push_back(static_cast<char>(bits >> (8 * i)));
+    }
+  }
+  return bytes_;
+}
+
+}  // namespace headeye::wire
