@@ -20,6 +20,7 @@
 #include "model/internal/check.h"
 #include "model/internal/pitch.h"
 #include "model/internal/script_plan.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 namespace internal {
@@ -27,6 +28,8 @@ namespace internal {
 struct LiveClipImpl {
   std::shared_ptr<const ModelTables> tables;
   ScriptPlanData plan;
+  RigGeometry rig;
+  size_t path_keys = 0;  // Over the targets so far (a script's bound).
 };
 
 }  // namespace internal
@@ -73,6 +76,11 @@ absl::StatusOr<LiveClip> LiveClip::Make(
   plan.script = std::move(base);
   plan.oculomotor_range = OculomotorRangeOf(*tables);
   plan.blinks = MakeEmptyBlinkPlan(plan.script.blinks, plan.script.seed);
+  // Points may come at any time: the per-eye corrections are planned for
+  // every shift (for targets at infinity they leave the eyes as they are).
+  impl->rig = internal::RigGeometryOf(plan.script.rig);
+  plan.space.rig = impl->rig;
+  plan.space.enabled = true;
   // Behaviour-spec 2.6; an hour at 1000 fps is kMaxScriptFrames.
   plan.end_time_s = plan.script.end_time_s;
   const double frames =
@@ -99,10 +107,18 @@ absl::Status LiveClip::Append(const GazeTarget& target) {
   targets.push_back(target);
   SetDisplayTime(&targets.back());
   absl::Status s = internal::ValidateScriptTarget(plan.script, k);
+  size_t path_keys = impl_->path_keys;
+  if (s.ok()) {
+    s = internal::ValidateTargetInSpace(plan.script, k, impl_->rig, &path_keys);
+  }
   // Planning fails only for absurd tables, before anything is changed.
   if (s.ok()) s = internal::AppendScriptShift(*impl_->tables, &plan);
-  if (!s.ok()) targets.pop_back();
-  return s;
+  if (!s.ok()) {
+    targets.pop_back();
+    return s;
+  }
+  impl_->path_keys = path_keys;
+  return absl::OkStatus();
 }
 
 const GazeScript& LiveClip::script() const { return impl_->plan.script; }

@@ -174,5 +174,35 @@ TEST(LiveClipTest, GrownTargetByTargetEqualsTheScriptMadeAtOnce) {
   }
 }
 
+// Targets in space: points and a path of points among angle targets.
+TEST(LiveClipTest, PointsAndPathsGrownEqualTheScriptMadeAtOnce) {
+  for (SynthesisMode mode :
+       {SynthesisMode::kNatural, SynthesisMode::kGazeLocked,
+        SynthesisMode::kPaper}) {
+    GazeScript s;
+    s.fps = 60.0;
+    s.mode = mode;
+    s.blinks = true;
+    s.seed = 3;
+    s.targets = {{0.2, 20.0, 0.0, 1.0}};
+    GazeTarget point{.onset_s = 0.9, .display_time_s = 1.0};
+    point.position = Vec3{0.3, 0.1, 0.8};
+    s.targets.push_back(point);
+    s.targets.push_back({1.7, -30.0, 10.0, 1.0});
+    GazeTarget near{.onset_s = 2.4, .display_time_s = 1.0};
+    near.position = Vec3{-0.1, 0.0, 0.35};
+    s.targets.push_back(near);
+    if (mode == SynthesisMode::kNatural) {
+      GazeTarget path{.onset_s = 3.2, .display_time_s = 1.5};
+      path.path = {{.time_s = 0.0, .position = Vec3{0.5, 0.1, 1.0}},
+                   {.time_s = 1.0, .position = Vec3{-0.5, 0.1, 1.0}}};
+      s.targets.push_back(path);
+    }
+    SCOPED_TRACE(static_cast<int>(mode));
+    ExpectGrownEqualsMade(s);
+    if (HasFatalFailure()) return;
+  }
+}
+
 }  // namespace
 }  // namespace headeye
