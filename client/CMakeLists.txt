@@ -26,6 +26,7 @@ if(HEADEYE_BUILD_CLI)
     cli/clip.cc
     cli/commands.cc
     cli/commands/health_command.cc
+    cli/commands/live_command.cc
     cli/commands/models_command.cc
     cli/commands/plan_command.cc
     cli/commands/plot_command.cc

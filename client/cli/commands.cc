@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/cli/commands/health_command.h"
+#include "client/cli/commands/live_command.h"
 #include "client/cli/commands/models_command.h"
 #include "client/cli/commands/plan_command.h"
 #include "client/cli/commands/plot_command.h"
@@ -80,6 +81,12 @@ const std::vector<Command>& Commands() {
          return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
        },
        1},
+      {"live", "FILE.jsonl|- [--format csv|jsonl] [--out DIR]",
+       "drive a live session (docs/live.md): one headeye.v1.LiveInput in\n"
+       "proto3 JSON a line (add, events, remove, advance_to_s), read\n"
+       "strictly; frames as they become due, as CSV with an id column (or\n"
+       "--out DIR: one CSV file a character) or JSONL with the id",
+       WithBackEnd({"--format", "--out"}), &LiveCommand, 1},
       {"plan", "--angle DEG --display-time S --fps HZ [--mode M]",
        "print a shift's plan (timeline, parameters, frame count) as JSON",
        WithBackEnd({"--angle", "--display-time", "--fps", "--mode"}),

@@ -25,3 +25,5 @@ if(HEADEYE_BUILD_CALIBRATION)
   headeye_test(headeye_cli_calibrate_test LABEL client
     SOURCES cli_calibrate_test.cc LIBS headeye::model_file TIMEOUT 600)
 endif()
+# `headeye live`: local = remote = the scripts, JSONL and --out DIR, errors.
+headeye_test(headeye_cli_live_test LABEL client SOURCES cli_live_test.cc)
