@@ -41,3 +41,11 @@ headeye_test(client_matrix_test LABEL examples SOURCES client_matrix_test.cc
           "HEADEYE_NODE_CLIENT=\"${PROJECT_SOURCE_DIR}/examples/node/headeye_client.mjs\""
           "HEADEYE_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/tools/node_modules\"")
 add_dependencies(client_matrix_test headeye_python_stubs)
+
+# examples/game_loop: 1,000 NPCs on one live session, checked by the example
+# against SynthesizeScript, on the real server and in process.
+add_executable(headeye_game_loop ${PROJECT_SOURCE_DIR}/examples/game_loop/game_loop.cc)
+target_link_libraries(headeye_game_loop PRIVATE headeye::client)
+headeye_test(game_loop_test LABEL examples SOURCES game_loop_test.cc
+  DEFINES "HEADEYE_GAME_LOOP=\"$<TARGET_FILE:headeye_game_loop>\"")
+add_dependencies(game_loop_test headeye_game_loop)
