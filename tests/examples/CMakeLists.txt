@@ -49,3 +49,10 @@ target_link_libraries(headeye_game_loop PRIVATE headeye::client)
 headeye_test(game_loop_test LABEL examples SOURCES game_loop_test.cc
   DEFINES "HEADEYE_GAME_LOOP=\"$<TARGET_FILE:headeye_game_loop>\"")
 add_dependencies(game_loop_test headeye_game_loop)
+
+# examples/python/live_client.py on the real server = `headeye live`.
+headeye_test(python_live_test LABEL examples SOURCES python_live_test.cc
+  LIBS nlohmann_json::nlohmann_json
+  DEFINES "HEADEYE_PYTHON_LIVE=\"${PROJECT_SOURCE_DIR}/examples/python/live_client.py\""
+          "HEADEYE_PYTHON_STUBS=\"${HEADEYE_PYTHON_STUB_DIR}\"")
+add_dependencies(python_live_test headeye_python_stubs)
