@@ -12,3 +12,6 @@ add_test(NAME proto.buf_lint
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(proto.buf_lint PROPERTIES LABELS proto TIMEOUT 120)
 headeye_test(headeye_strict_json_test LABEL proto SOURCES strict_json_test.cc LIBS headeye::strict_json)
+# The Live RPC's wire: the LiveOutput encoder against protobuf's bytes.
+headeye_test(headeye_live_wire_test LABEL proto SOURCES live_wire_test.cc
+  LIBS headeye::wire)
