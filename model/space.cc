@@ -157,6 +157,25 @@ void Corrections(const SpacePlan& plan, const SpaceShift& s, double tau,
   }
 }
 
+// The tabulated channels at tau in [0, still_s): cubic Hermite between the
+// knots around it.
+__attribute__((always_inline)) inline void HermiteAt(const SpaceShift& s,
+                                                     double tau, double* v) {
+  const double x = std::max(tau, 0.0) / s.knot_s;
+  const size_t last = s.knots.size() - 1;
+  const size_t i = std::min(static_cast<size_t>(x), last - 1);
+  const double u = x - static_cast<double>(i);
+  const SpaceKnot& a = s.knots[i];
+  const SpaceKnot& b = s.knots[i + 1];
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = (u3 - 2 * u2 + u) * s.knot_s;
+  const double h01 = -2 * u3 + 3 * u2, h11 = (u3 - u2) * s.knot_s;
+  for (int c = 0; c < kSpaceChannels; ++c) {
+    v[c] =
+        h00 * a.value[c] + h10 * a.rate[c] + h01 * b.value[c] + h11 * b.rate[c];
+  }
+}
+
 }  // namespace
 
 RigGeometry RigGeometryOf(const Rig& rig) {
@@ -446,6 +465,41 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
   const HeadPose hs = head_now(in.onset_s + s.still_s);
   Corrections(plan, s, s.still_s, hs.yaw_deg, hs.pitch_deg, s.still,
               &s.still_fixation);
+  // Nothing to tabulate where both targets are at infinity (the
+  // corrections are 0 and cost nothing).
+  if (s.still_s > 0.0 && (s.point || s.previous_point || s.residual)) {
+    const auto exact = [&](double tau, double v[kSpaceChannels]) {
+      tau = std::clamp(tau, 0.0, s.still_s);
+      const HeadPose h = head_now(in.onset_s + tau);
+      Fixation f;
+      Corrections(plan, s, tau, h.yaw_deg, h.pitch_deg, v, &f);
+      v[4] = f.from_midpoint.yaw_deg;
+      v[5] = f.from_midpoint.pitch_deg;
+      v[6] = f.distance_m;
+    };
+    const size_t m =
+        static_cast<size_t>(std::ceil(s.still_s / kSpaceKnotS - 1e-9));
+    const size_t count = std::max<size_t>(m, 1);
+    s.knot_s = s.still_s / static_cast<double>(count);
+    s.knots.resize(count + 1);
+    constexpr double kStepS = 1e-5;
+    for (size_t i = 0; i <= count; ++i) {
+      const double tau =
+          i == count ? s.still_s : static_cast<double>(i) * s.knot_s;
+      SpaceKnot& k = s.knots[i];
+      exact(tau, k.value);
+      // One-sided at the ends (the rate at the onset from the right, at
+      // still_s from the left).
+      double lo[kSpaceChannels], hi[kSpaceChannels];
+      const double a = i == 0 ? tau : tau - kStepS;
+      const double b = i == count ? tau : tau + kStepS;
+      exact(a, lo);
+      exact(b, hi);
+      for (int c = 0; c < kSpaceChannels; ++c) {
+        k.rate[c] = (hi[c] - lo[c]) / (b - a);
+      }
+    }
+  }
   return s;
 }
 
@@ -457,30 +511,81 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
     if (fixation != nullptr) *fixation = s.still_fixation;
     return;
   }
+  if (!s.knots.empty()) {
+    double v[kSpaceChannels];
+    HermiteAt(s, tau, v);
+    for (int c = 0; c < 4; ++c) out[c] = v[c];
+    if (fixation != nullptr) {
+      fixation->from_midpoint = {v[4], v[5]};
+      fixation->distance_m = v[6];
+    }
+    return;
+  }
   Fixation unused;
   Corrections(plan, s, tau, head_yaw_deg, head_pitch_deg, out,
               fixation != nullptr ? fixation : &unused);
 }
 
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
-                double saccade_end_s, Frame* f) {
+                double saccade_end_s, Frame* f, const double* free_eye,
+                const OculomotorRange* range) {
+  // SpaceCorrections' values, read without the Fixation in between.
   double c[4];
-  Fixation fx;
-  SpaceCorrections(plan, s, tau, f->head_yaw_deg, f->head_pitch_deg, c, &fx);
+  double target_yaw, target_pitch, distance;
+  if (tau >= s.still_s) {
+    for (int i = 0; i < 4; ++i) c[i] = s.still[i];
+    target_yaw = s.still_fixation.from_midpoint.yaw_deg;
+    target_pitch = s.still_fixation.from_midpoint.pitch_deg;
+    distance = s.still_fixation.distance_m;
+  } else if (!s.knots.empty()) {
+    double v[kSpaceChannels];
+    HermiteAt(s, tau, v);
+    for (int i = 0; i < 4; ++i) c[i] = v[i];
+    target_yaw = v[4];
+    target_pitch = v[5];
+    distance = v[6];
+  } else {
+    Fixation fx;
+    Corrections(plan, s, tau, f->head_yaw_deg, f->head_pitch_deg, c, &fx);
+    target_yaw = fx.from_midpoint.yaw_deg;
+    target_pitch = fx.from_midpoint.pitch_deg;
+    distance = fx.distance_m;
+  }
   const double eye_yaw = f->eye_yaw_deg;
   const double eye_pitch = f->eye_pitch_deg;
-  f->left_eye_yaw_deg = eye_yaw + c[0] + 0.0;
-  f->left_eye_pitch_deg = eye_pitch + c[1] + 0.0;
-  f->right_eye_yaw_deg = eye_yaw + c[2] + 0.0;
-  f->right_eye_pitch_deg = eye_pitch + c[3] + 0.0;
+  if (free_eye != nullptr) {
+    double ly = free_eye[0] + c[0], lp = free_eye[1] + c[1];
+    double ry = free_eye[0] + c[2], rp = free_eye[1] + c[3];
+    if (free_eye[2] == 0.0) {
+      ClampToOculomotorRange(*range, &ly, &lp);
+      ClampToOculomotorRange(*range, &ry, &rp);
+    } else {
+      // NATURAL's C1 soft limit, as NaturalEye applies it to one eye.
+      if (!InsideSoftLimitBand(*range, free_eye[3], ly, lp)) {
+        SoftLimitToOculomotorRange(*range, free_eye[4], &ly, &lp);
+      }
+      if (!InsideSoftLimitBand(*range, free_eye[3], ry, rp)) {
+        SoftLimitToOculomotorRange(*range, free_eye[4], &ry, &rp);
+      }
+    }
+    f->left_eye_yaw_deg = ly + 0.0;
+    f->left_eye_pitch_deg = lp + 0.0;
+    f->right_eye_yaw_deg = ry + 0.0;
+    f->right_eye_pitch_deg = rp + 0.0;
+  } else {
+    f->left_eye_yaw_deg = eye_yaw + c[0] + 0.0;
+    f->left_eye_pitch_deg = eye_pitch + c[1] + 0.0;
+    f->right_eye_yaw_deg = eye_yaw + c[2] + 0.0;
+    f->right_eye_pitch_deg = eye_pitch + c[3] + 0.0;
+  }
   f->eye_yaw_deg = (f->left_eye_yaw_deg + f->right_eye_yaw_deg) / 2 + 0.0;
   f->eye_pitch_deg = (f->left_eye_pitch_deg + f->right_eye_pitch_deg) / 2 + 0.0;
   f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
   f->gaze_pitch_deg = f->head_pitch_deg + f->eye_pitch_deg + 0.0;
   if (s.point) {
-    f->target_yaw_deg = fx.from_midpoint.yaw_deg + 0.0;
-    f->target_pitch_deg = fx.from_midpoint.pitch_deg + 0.0;
-    f->fixation_distance_m = fx.distance_m;
+    f->target_yaw_deg = target_yaw + 0.0;
+    f->target_pitch_deg = target_pitch + 0.0;
+    f->fixation_distance_m = distance;
   }
   // Landed once the vergence has too.
   if (tau >= saccade_end_s && tau < s.vergence_end_s &&

@@ -28,6 +28,7 @@
 #include "absl/status/status.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/script.h"
+#include "model/internal/pitch.h"
 
 namespace headeye::internal {
 
@@ -103,6 +104,21 @@ inline constexpr double kResidualFadeS = 0.1;
 
 double VergenceProfile(double u);
 
+// The corrections and the target's fields are a known function of time
+// once the shift is planned (the head's curves are), so they are
+// tabulated at planning: knots at most kSpaceKnotS apart over
+// [0, still_s], the last exactly at still_s, each with its values and
+// their time derivatives, read by cubic Hermite interpolation (C1, and
+// within about 1e-4 deg of the exact geometry once landed; the tests
+// check each eye to 0.05 deg). Frames then cost a division and a few
+// multiply-adds instead of the trigonometry.
+inline constexpr double kSpaceKnotS = 0.02;
+inline constexpr int kSpaceChannels = 7;  // 4 corrections, yaw, pitch, m.
+struct SpaceKnot {
+  double value[kSpaceChannels];
+  double rate[kSpaceChannels];
+};
+
 // The per-eye corrections of one shift, times from its onset.
 struct SpaceShift {
   // The current and the previous target's point, when they are points
@@ -137,6 +153,9 @@ struct SpaceShift {
   bool conjugate = true;
   // A path of points: p and planned are the path's at each time.
   std::shared_ptr<const PursuitPlan> path;
+  // The tabulation of [0, still_s): knots every knot_s.
+  double knot_s = 0.0;
+  std::vector<SpaceKnot> knots;
 };
 
 struct SpacePlan {
@@ -185,9 +204,14 @@ void SpaceCorrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 // are the model's cyclopean curves at local time tau: the per-eye fields,
 // the eye and gaze as their means, the target's direction and distance.
 // `saccade_end_s` is the shift's landing; the phase reads SACCADE until
-// the vergence has landed too.
+// the vergence has landed too. With `free_eye` (the model's eye before its
+// limit: yaw, pitch, then 0 for GAZE_LOCKED's clamp or 1 and the soft
+// limit's full and current widths for NATURAL's) each eye is its
+// correction added to it, then limited to `range` as the mode limits the
+// eye, so the range bounds each eye rather than their uncorrected mean.
 void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
-                double saccade_end_s, Frame* f);
+                double saccade_end_s, Frame* f, const double* free_eye,
+                const OculomotorRange* range);
 
 }  // namespace headeye::internal
 
