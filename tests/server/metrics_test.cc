@@ -14,6 +14,8 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "headeye/model/live.h"
+#include "proto/live_wire.h"
 #include "tests/server/hardening_test_util.h"
 #include "tests/server/server_test_util.h"
 
@@ -238,6 +240,43 @@ TEST_F(MetricsTest, OnlyMetricsIsServed) {
   const SubprocessResult other = RunSubprocess(
       {"/usr/bin/python3", dir_.File("status.py"), base + "/etc/passwd"});
   EXPECT_EQ(other.stdout_text, "404\n") << other.Describe();
+}
+
+// A Live session: the session and character gauges while it runs, the
+// events and frames counters, and the call counted when it ends.
+TEST_F(MetricsTest, LiveSessionsCharactersEventsAndFrames) {
+  auto stub = v1::HeadEyeService::NewStub(server_.NewChannel());
+  grpc::ClientContext context;
+  auto stream = stub->Live(&context);
+  LiveInput input;
+  for (uint32_t id = 1; id <= 3; ++id) {
+    GazeScript s;
+    s.fps = 60;
+    input.add.push_back({.id = id, .start_s = 0.0, .script = s});
+  }
+  input.events = {{.id = 1, .target = {0.1, 20.0, 0.0, 0.0}},
+                  {.id = 2, .target = {0.2, -20.0, 0.0, 0.0}}};
+  input.advance_to_s = 0.5;
+  ASSERT_TRUE(stream->Write(wire::LiveInputToProto(input)));
+  v1::LiveOutput output;
+  ASSERT_TRUE(stream->Read(&output));
+  const Samples held = Scrape();
+  EXPECT_EQ(Get(held, "headeye_live_sessions{}"), 1);
+  EXPECT_EQ(Get(held, "headeye_calls_in_flight{method=Live}"), 1);
+  EXPECT_EQ(Get(held, "headeye_live_characters{}"), 3);
+  EXPECT_EQ(Get(held, "headeye_live_events_total{}"), 2);
+  EXPECT_EQ(Get(held, "headeye_live_frames_total{}"), 3 * 31);
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+  double sessions = 1;
+  for (int i = 0; i < 100 && sessions != 0; ++i) {
+    std::this_thread::sleep_for(milliseconds(20));
+    sessions = Get(Scrape(), "headeye_live_sessions{}");
+  }
+  const Samples after = Scrape();
+  EXPECT_EQ(sessions, 0);
+  EXPECT_EQ(Get(after, "headeye_live_characters{}"), 0);
+  EXPECT_EQ(Get(after, "headeye_calls_total{code=OK,method=Live}"), 1);
 }
 
 }  // namespace
