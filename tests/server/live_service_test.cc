@@ -201,8 +201,15 @@ TEST_F(LiveServiceTest, RemoteEqualsLocalEqualsSynthesizeScript) {
 
 // A raw stream, for the error rows and flow control.
 struct RawSession {
-  explicit RawSession(v1::HeadEyeService::Stub& stub)
-      : stream(stub.Live(&context)) {}
+  explicit RawSession(
+      v1::HeadEyeService::Stub& stub,
+      std::chrono::milliseconds deadline = std::chrono::milliseconds(0))
+      : stream(stub.Live(WithDeadline(&context, deadline))) {}
+  static grpc::ClientContext* WithDeadline(grpc::ClientContext* c,
+                                           std::chrono::milliseconds d) {
+    if (d.count() > 0) c->set_deadline(In(d));
+    return c;
+  }
   grpc::ClientContext context;
   std::unique_ptr<grpc::ClientReaderWriter<v1::LiveInput, v1::LiveOutput>>
       stream;
@@ -322,6 +329,42 @@ TEST_F(LiveServiceTest, FramesBeforeAnErrorAreTheScripts) {
   for (size_t i = 0; i < 61; ++i) {
     ASSERT_TRUE(FramesIdentical(clip->EvaluateFrame(i), got.frames[1][i]));
   }
+}
+
+// The call's deadline and a cancel end a session like a stream; the server
+// serves the next session as before.
+TEST_F(LiveServiceTest, DeadlineAndCancelEndTheSession) {
+  auto stub = server_->NewStub();
+  LiveInput first{
+      .add = {{.id = 1,
+               .start_s = 0.0,
+               .script = Script(SynthesisMode::kPaper, false, 30.0, 1)}},
+      .advance_to_s = 0.1};
+  {
+    RawSession s(*stub, std::chrono::milliseconds(300));
+    ASSERT_TRUE(s.stream->Write(wire::LiveInputToProto(first)));
+    v1::LiveOutput out;
+    ASSERT_TRUE(s.stream->Read(&out));
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    s.stream->Write(wire::LiveInputToProto({.advance_to_s = 0.2}));
+    EXPECT_FALSE(s.stream->Read(&out));
+    EXPECT_EQ(s.stream->Finish().error_code(), grpc::DEADLINE_EXCEEDED);
+  }
+  {
+    RawSession s(*stub);
+    ASSERT_TRUE(s.stream->Write(wire::LiveInputToProto(first)));
+    v1::LiveOutput out;
+    ASSERT_TRUE(s.stream->Read(&out));
+    s.context.TryCancel();
+    EXPECT_FALSE(s.stream->Read(&out));
+    EXPECT_EQ(s.stream->Finish().error_code(), grpc::CANCELLED);
+  }
+  std::unique_ptr<LiveSession> after = Remote(*server_);
+  ASSERT_NE(after, nullptr);
+  Collected got;
+  after->Add(1, 0.0, Script(SynthesisMode::kPaper, false, 30.0, 1));
+  EXPECT_TRUE(after->Advance(1.0, got.Sink()).ok());
+  EXPECT_EQ(got.frames[1].size(), 31u);
 }
 
 long RssKb(pid_t pid) {
