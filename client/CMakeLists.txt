@@ -4,6 +4,7 @@
 find_package(gRPC CONFIG REQUIRED)
 add_library(headeye_client
   health.cc
+  live_session.cc
   local_client.cc
   remote_client.cc
 )
@@ -25,6 +26,7 @@ if(HEADEYE_BUILD_CLI)
     cli/clip.cc
     cli/commands.cc
     cli/commands/health_command.cc
+    cli/commands/live_command.cc
     cli/commands/models_command.cc
     cli/commands/plan_command.cc
     cli/commands/plot_command.cc

@@ -19,6 +19,9 @@ add_executable(headeye_model_test
   script_blinks_test.cc
   script_natural_test.cc
   script_scale_test.cc
+  script_causality_test.cc
+  live_clip_test.cc
+  live_session_test.cc
   extreme_tables_test.cc
   clip_test.cc
   points_validation_test.cc
