@@ -7,6 +7,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.h.in
 add_library(headeye_model
   blinks.cc
   clip.cc
+  coordination.cc
   frame.cc
   limits.cc
   numbers.cc

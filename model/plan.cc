@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/numbers.h"
+#include "model/internal/coordination.h"
 #include "model/internal/natural.h"
 #include "model/internal/parameters.h"
 #include "model/internal/profiles.h"
@@ -38,16 +39,30 @@ void PlanNatural(const ModelTables& tables, GazePlan* plan) {
   const double omr = plan->oculomotor_range_deg;
   NaturalPlan& n = plan->natural;
 
-  // The desired gaze's main-sequence saccade from the eye's onset t_E2.
-  const double duration =
+  // The desired gaze's main-sequence saccade from the eye's onset t_E2,
+  // and the coordination (docs/model.md, "Coordination"): where the eye
+  // alone cannot carry the shift, the head starts with the eye and the
+  // saccade is stretched until the eye stays inside its identity band.
+  const double main_sequence =
       kNaturalSaccadeDurationScale * MainSequenceDurationS(a);
+  n.saccade_skew = SaccadeSkew(main_sequence);
+  PartPlan& head = plan->head_movement;
+  const internal::Coordination c = internal::CoordinateShift(
+      a, std::fabs(head.amplitude_deg), plan->eye_latency.end_s, main_sequence,
+      n.saccade_skew, head.start_s, head.duration_s,
+      omr * (1.0 - kSoftLimitWidthFraction));
+  if (c.head_onset_s != head.start_s) {
+    head.start_s = c.head_onset_s;
+    head.end_s = head.start_s + head.duration_s;
+    plan->head_latency.duration_s = head.start_s;
+    plan->head_latency.end_s = head.start_s;
+  }
+  const double duration = c.gaze_duration_s;
   n.desired_gaze.start_s = plan->eye_latency.end_s;
   n.desired_gaze.duration_s = duration;
   n.desired_gaze.end_s = n.desired_gaze.start_s + duration;
   n.desired_gaze.amplitude_deg = s * a;
-  n.saccade_skew = SaccadeSkew(duration);
   n.desired_gaze_peak_velocity_deg_s = s * (15.0 / 8.0) * a / duration;
-  const PartPlan& head = plan->head_movement;
   n.head_peak_velocity_deg_s =
       head.duration_s > 0
           ? (15.0 / 8.0) * head.amplitude_deg / head.duration_s + 0.0
@@ -171,6 +186,13 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
           : 0.0;
   plan.oculomotor_range_deg = tables.oculomotor_range_deg;
   plan.table_fps = tables.table_fps;
+  // NATURAL's share: small glances stay in the eyes, and the head turns far
+  // enough to bring the eye home (docs/model.md, "Coordination").
+  if (request.mode == SynthesisMode::kNatural) {
+    plan.head_share = internal::NaturalHeadShare(
+        plan.head_share, a,
+        internal::kEyeHomeYawFraction * tables.oculomotor_range_deg);
+  }
 
   const bool paper = request.mode == SynthesisMode::kPaper;
   // Timeline (model-spec D6): t_E2 = T^E_1, t_E3 = t_E2 + T^E_2,
@@ -189,6 +211,9 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
                paper ? s * p.head_movement_angle : s * plan.head_share * a,
                tables.head_movement_shape);
 
+  // The clip's length is D6's, with the table's head timing, in every mode
+  // (NATURAL may start the head earlier).
+  const double table_head_end_s = plan.head_movement.end_s;
   if (paper) {
     plan.eye_vor = paper_vor;
   } else if (request.mode == SynthesisMode::kNatural) {
@@ -209,7 +234,7 @@ absl::StatusOr<GazePlan> MakeGazePlan(const GazeRequest& request,
   }
 
   plan.end_time_s = std::max(
-      {request.display_time_s, plan.eye_paper_end_s, plan.head_movement.end_s});
+      {request.display_time_s, plan.eye_paper_end_s, table_head_end_s});
   // Valid requests with the built-in tables give N <= 60,001-odd; tables
   // that ValidateModelTables accepts can still be extreme enough (finite
   // but huge durations, a tiny table_fps) for N to leave uint32, and the

@@ -67,17 +67,32 @@ struct Shift {
   double landing;    // t_land.
 };
 
-inline Shift ShiftOf(double angle_deg, double display_time_s) {
+// The coordination (docs/model.md, "Coordination"), written again: the
+// head's share 0 up to 5 degrees rising along minimum jerk to the paper's
+// at 10, at least (A - 40) / A; beyond the eye's band (A > 45) the head
+// starts up to 0.1 s before the eye (not before 0) and the desired gaze
+// lasts `gaze_duration_s` (the library's, whose bound tests check
+// separately; 0: the main sequence).
+inline Shift ShiftOf(double angle_deg, double display_time_s,
+                     double gaze_duration_s = 0.0) {
   Shift sh;
   sh.a = std::fabs(angle_deg);
   sh.s = ref::Sign(angle_deg);
   const ref::Params p = ref::ParamsAt(sh.a, display_time_s);
   sh.tl = ref::TimelineOf(p);
-  sh.head_end = ref::HeadShare(p) * sh.a;
+  double share = ref::HeadShare(p);
+  if (sh.a < 10) share *= Mj((sh.a - 5) / 5);
+  if (sh.a > 40) share = std::max(share, (sh.a - 40) / sh.a);
+  sh.head_end = share * sh.a;
+  if (sh.a > ref::kOmrDeg - kBandDeg) {
+    sh.tl.t_h2 = std::min(sh.tl.t_h2, std::max(0.0, sh.tl.t_e2 - 0.1));
+    sh.tl.t_h3 = sh.tl.t_h2 + sh.tl.d_h2;
+  }
   sh.d = kDurationScale * BahillDurationS(sh.a);
   sh.skew =
       kSkewLong + (kSkewShort - kSkewLong) *
                       std::exp(-(sh.d - kDurationScale * 0.021) / kSkewTauS);
+  if (gaze_duration_s > 0) sh.d = gaze_duration_s;
   // Landing: after G* has landed at t_g the eye is in its band once
   // d_f + R + w0 R / (R + R0) <= OMR (R the head's remaining travel, all
   // that is left once G* has landed; d_f = A - r A), i.e. R <= R*, the

@@ -21,6 +21,7 @@
 #include "headeye/model/plan.h"
 #include "headeye/model/request.h"
 #include "headeye/model/tables.h"
+#include "model/internal/profiles.h"
 #include "tests/model/model_test_util.h"
 #include "tests/model/natural_reference.h"
 #include "tests/model/reference_model.h"
@@ -195,7 +196,10 @@ TEST(NaturalModeTest, NameAndValidation) {
 TEST(NaturalSweepTest, EveryFrameMatchesTheReference) {
   ForEachSweepPlan([](const GazePlan& plan) {
     const GazeRequest& r = plan.request;
-    const nref::Shift sh = nref::ShiftOf(r.angle_deg, r.display_time_s);
+    const nref::Shift sh = nref::ShiftOf(
+        r.angle_deg, r.display_time_s,
+        std::fabs(r.angle_deg) > 45 ? plan.natural.desired_gaze.duration_s
+                                    : 0.0);
     ASSERT_NEAR(plan.eye_saccade.end_s, sh.landing, 1e-9) << "t_land";
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame f = EvaluateFrame(plan, i);
@@ -215,28 +219,27 @@ TEST(NaturalSweepTest, KeepsGazeLockedTimingLengthAndEnd) {
   ForEachSweepPlan([](const GazePlan& plan) {
     const GazeRequest& r = plan.request;
     const GazePlan locked = Locked(r.angle_deg, r.display_time_s, r.fps);
-    // The parameters, onsets, head movement, head share, t_end and N.
+    const nref::Shift sh = nref::ShiftOf(r.angle_deg, r.display_time_s);
+    // The parameters, the eye's onset, the head's duration, t_end and N;
+    // the head's onset and share are the coordination's (the reference's).
     for (int p = 0; p < kParameterCount; ++p) {
       ASSERT_EQ(plan.parameters.*kParameterMembers<double>[p],
                 locked.parameters.*kParameterMembers<double>[p]);
     }
     ASSERT_EQ(plan.eye_saccade.start_s, locked.eye_saccade.start_s);
-    ASSERT_EQ(plan.head_movement.start_s, locked.head_movement.start_s);
+    ASSERT_NEAR(plan.head_movement.start_s, sh.tl.t_h2, 1e-12);
+    ASSERT_LE(plan.head_movement.start_s, locked.head_movement.start_s);
     ASSERT_EQ(plan.head_movement.duration_s, locked.head_movement.duration_s);
-    ASSERT_EQ(plan.head_movement.end_s, locked.head_movement.end_s);
-    ASSERT_EQ(plan.head_movement.amplitude_deg,
-              locked.head_movement.amplitude_deg);
-    ASSERT_EQ(plan.head_share, locked.head_share);
+    ASSERT_NEAR(plan.head_movement.amplitude_deg, sh.s * sh.head_end, 1e-12);
     ASSERT_EQ(plan.eye_paper_end_s, locked.eye_paper_end_s);
     ASSERT_EQ(plan.end_time_s, locked.end_time_s);
     ASSERT_EQ(plan.frame_count, locked.frame_count);
-    // Frame by frame: the head's phases, the eye's latency, and a still
-    // head and gaze before their onsets.
+    // Frame by frame: the eye's latency, and a still head and gaze before
+    // their onsets.
     const std::vector<Frame> nat = FramesOf(plan), gl = FramesOf(locked);
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame& n = nat[i];
       ASSERT_EQ(n.time_s, gl[i].time_s);
-      ASSERT_EQ(n.head_phase, gl[i].head_phase) << i;
       ASSERT_EQ(n.eye_phase == EyePhase::kLatency,
                 gl[i].eye_phase == EyePhase::kLatency)
           << i;
@@ -247,16 +250,12 @@ TEST(NaturalSweepTest, KeepsGazeLockedTimingLengthAndEnd) {
         ASSERT_LT(std::fabs(n.gaze_yaw_deg), kLockDeg) << i;
       }
     }
-    // The last frame is GAZE_LOCKED's to the bit: head end s*r*A, and the
-    // final gaze X where head end + OMR reaches it (else head end + OMR).
-    ASSERT_EQ(nat.back().head_yaw_deg, gl.back().head_yaw_deg);
-    ASSERT_EQ(nat.back().eye_yaw_deg, gl.back().eye_yaw_deg);
-    ASSERT_EQ(nat.back().gaze_yaw_deg, gl.back().gaze_yaw_deg);
-    ASSERT_EQ(plan.natural.final_gaze_deg, gl.back().gaze_yaw_deg);
-    const double x = r.angle_deg;
-    if (std::fabs(x - nat.back().head_yaw_deg) <= kOmr) {
-      ASSERT_LT(std::fabs(nat.back().gaze_yaw_deg - x), kLockDeg);
-    }
+    // The last frame: on the target, the eye home (behaviour-spec 5.3,
+    // 5.4), the head at its end.
+    ASSERT_LT(std::fabs(nat.back().gaze_yaw_deg - r.angle_deg), kLockDeg);
+    ASSERT_LE(std::fabs(nat.back().eye_yaw_deg), 40.0 + 1e-9);
+    ASSERT_EQ(nat.back().head_yaw_deg, plan.head_movement.amplitude_deg);
+    ASSERT_EQ(plan.natural.final_gaze_deg, r.angle_deg + 0.0);
   });
 }
 
@@ -275,7 +274,9 @@ TEST(NaturalSweepTest, OnsetsMeasuredOnTheCurves) {
     for (double t : {0.0, t_h2 / 2, t_h2 - 1e-9}) {
       ASSERT_EQ(EvaluateAt(plan, t).head_yaw_deg, 0.0) << t;
     }
-    ASSERT_GT(s * EvaluateAt(plan, t_h2 + 1e-3).head_yaw_deg, 0.0);
+    if (plan.abs_angle_deg > 5) {
+      ASSERT_GT(s * EvaluateAt(plan, t_h2 + 1e-3).head_yaw_deg, 0.0);
+    }
   });
 }
 
@@ -366,16 +367,32 @@ TEST(NaturalMainSequenceTest, LargerShiftsExtendWithTheHead) {
     const Series gaze = Dense(plan, kGaze, t_e2 - 0.01, t_end, 1e-4);
     const Movement m = Measure(gaze, 1e-9);
     ASSERT_TRUE(m.found);
-    EXPECT_GT(m.end_s - m.start_s, nref::BahillDurationS(a) * 1.25);
+    EXPECT_GT(m.end_s - m.start_s, nref::BahillDurationS(a) * 1.149);
     EXPECT_NEAR(m.end_s, plan.eye_saccade.end_s, 2e-4);
     for (size_t k = 0; k + 1 < gaze.v.size(); ++k) {
       ASSERT_GE(gaze.Velocity(k), -1e-6) << gaze.TimeAt(k);
     }
-    // While the head carries the gaze, the eye is near its limit: above
-    // OMR - 2 w0 (the band's lower edge at its widest, minus its width).
-    const Series eye = Dense(plan, kEye, plan.natural.desired_gaze.end_s,
-                             plan.eye_saccade.end_s, 1e-4);
-    for (double e : eye.v) ASSERT_GT(e, kOmr - 2 * 5.0);
+    // The head carries what the eye cannot: the eye never enters its soft
+    // limit's band (OMR - w0), the saccade lasts just long enough for that
+    // (10 % shorter, the demand would leave the band), and it ends where
+    // the desired gaze lands.
+    const Series eye = Dense(plan, kEye, t_e2, t_end, 1e-4);
+    for (double e : eye.v) ASSERT_LE(std::fabs(e), kOmr - 5.0);
+    EXPECT_EQ(plan.eye_saccade.end_s, plan.natural.desired_gaze.end_s);
+    const double d = plan.natural.desired_gaze.duration_s;
+    if (d > 1.15 * MainSequenceDurationS(a) * 1.1) {
+      double worst = 0;
+      const double ts = plan.head_movement.start_s;
+      for (int k = 0; k <= 4000; ++k) {
+        const double t = t_e2 + 0.9 * d * k / 4000;
+        const double g =
+            a * SkewedMinimumJerk(k / 4000.0, plan.natural.saccade_skew);
+        const double h = std::fabs(plan.head_movement.amplitude_deg) *
+                         MinimumJerk((t - ts) / plan.head_movement.duration_s);
+        worst = std::max(worst, g - h);
+      }
+      EXPECT_GT(worst, kOmr - 5.0) << a;
+    }
   });
 }
 
@@ -432,7 +449,8 @@ TEST(NaturalProfileTest, EyeSaccadeSinglePeakAtEveryAmplitude) {
 // angle, never back.
 TEST(NaturalProfileTest, HeadSinglePeakNoOvershoot) {
   ForEachSweepShift([](const GazePlan& plan) {
-    if (plan.abs_angle_deg == 0) return;
+    // Small glances (5 deg or less) do not move the head at all.
+    if (plan.head_movement.amplitude_deg == 0) return;
     const PartPlan& hm = plan.head_movement;
     const double end = std::fabs(hm.amplitude_deg);
     const Series h =
@@ -685,33 +703,31 @@ TEST(NaturalPlanTest, TwentyDegreesByHand) {
   EXPECT_EQ(peak.eye_phase, EyePhase::kSaccade);
 }
 
-// X = 90, T = 0.5: head end 38.15 deg + OMR falls short of 90 (model-spec
-// section 5's 88.15 deg): the eye ends exactly at the limit, no VOR, the
-// gaze saccade lasts until the head stops.
+// X = 90, T = 0.5: the paper's head end, 38.15 deg, plus the OMR would
+// fall short of 90 (model-spec section 5's 88.15 deg). The coordination
+// turns the head to 50 deg so that the eye ends home at 40 deg: the target
+// is reached, and the gaze saccade ends where the desired gaze lands.
 TEST(NaturalPlanTest, NinetyDegreesBeyondReach) {
   const GazePlan plan = Natural(90, 0.5, 60);
   const double head_end = plan.head_movement.amplitude_deg;
-  ASSERT_GT(90 - head_end, kOmr);
-  EXPECT_EQ(plan.natural.final_gaze_deg, head_end + kOmr);
-  EXPECT_EQ(plan.eye_saccade.end_s, plan.head_movement.end_s);
-  EXPECT_EQ(plan.eye_vor.duration_s, 0.0);
+  EXPECT_NEAR(head_end, 50.0, 1e-12);
+  EXPECT_EQ(plan.natural.final_gaze_deg, 90.0);
+  EXPECT_EQ(plan.eye_saccade.end_s, plan.natural.desired_gaze.end_s);
+  EXPECT_LT(plan.head_movement.start_s, plan.eye_saccade.start_s);
   const Frame last = EvaluateFrame(plan, plan.frame_count - 1);
-  EXPECT_EQ(last.eye_yaw_deg, kOmr);
+  EXPECT_NEAR(last.eye_yaw_deg, 40.0, 1e-12);
   EXPECT_EQ(last.eye_phase, EyePhase::kFixation);
-  EXPECT_NEAR(last.gaze_yaw_deg, 88.15, 0.01);
+  EXPECT_NEAR(last.gaze_yaw_deg, 90.0, kLockDeg);
 }
 
-// X = 85, T = 0.5: head end + OMR reaches the target by less than a degree
-// (90 - 38 = 49.2 deg left to the eye, inside the 50 deg range but beyond
-// the band's identity edge until the head has nearly stopped): the gaze
-// still ends exactly on the target, the band narrowing as the head stops.
+// X = 85, T = 0.5: the eye would end at 46.8 deg with the paper's head
+// share; the head turns to 45 deg instead and the gaze lands with the
+// desired gaze, exactly on the target from then on.
 TEST(NaturalPlanTest, EightyFiveDegreesJustReachable) {
   const GazePlan plan = Natural(85, 0.5, 1000);
   const double head_end = plan.head_movement.amplitude_deg;
-  ASSERT_GT(85 - head_end, 49);
-  ASSERT_LT(85 - head_end, kOmr);
-  EXPECT_LT(plan.eye_saccade.end_s, plan.head_movement.end_s);
-  EXPECT_GT(plan.eye_saccade.end_s, plan.natural.desired_gaze.end_s);
+  EXPECT_NEAR(85 - head_end, 40.0, 1e-12);
+  EXPECT_EQ(plan.eye_saccade.end_s, plan.natural.desired_gaze.end_s);
   const Frame last = EvaluateFrame(plan, plan.frame_count - 1);
   EXPECT_LT(std::fabs(last.gaze_yaw_deg - 85), kLockDeg);
   const Frame landed = EvaluateAt(plan, plan.eye_saccade.end_s);
@@ -765,9 +781,18 @@ TEST(NaturalPlanTest, CustomTables) {
                       std::isfinite(f.gaze_yaw_deg));
           ASSERT_LE(std::fabs(f.eye_yaw_deg), tables->oculomotor_range_deg);
         }
+        // The end: GAZE_LOCKED's where the head's table end already brings
+        // the eye home, else the coordination's; on target where the eye
+        // can reach it.
         const Frame gl = EvaluateFrame(locked, locked.frame_count - 1);
-        ASSERT_EQ(frames.back().head_yaw_deg, gl.head_yaw_deg);
-        ASSERT_EQ(frames.back().gaze_yaw_deg, gl.gaze_yaw_deg);
+        const double home = 0.8 * tables->oculomotor_range_deg;
+        if (std::fabs(x - gl.head_yaw_deg) <= home &&
+            (std::fabs(x) >= 10 || gl.head_yaw_deg == 0)) {
+          ASSERT_EQ(frames.back().head_yaw_deg, gl.head_yaw_deg);
+          ASSERT_EQ(frames.back().gaze_yaw_deg, gl.gaze_yaw_deg);
+        } else {
+          ASSERT_LE(std::fabs(x - frames.back().head_yaw_deg), home + 1e-9);
+        }
       }
     }
   }

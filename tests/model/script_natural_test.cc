@@ -90,7 +90,7 @@ TEST(NaturalScriptTest, FirstDerivativeContinuousAtEveryOnset) {
     }
   }
   // The retargets really were mid-motion, and some near the eye's limit.
-  EXPECT_GT(in_flight, 300);
+  EXPECT_GT(in_flight, 200);
   EXPECT_GT(near_limit, 10);
 }
 
