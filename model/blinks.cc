@@ -34,12 +34,11 @@ Blink SpontaneousBlinkAt(uint64_t seed, uint64_t slot, double start_s) {
 }
 
 // Fixation time of slot j's blink.
-double SlotFixationTime(uint64_t seed, uint64_t slot) {
-  const double u = BlinkUniform(seed, BlinkStream::kSpontaneous, slot,
+double SlotFixationTime(const BlinkPlan& plan, uint64_t slot) {
+  const double u = BlinkUniform(plan.seed, BlinkStream::kSpontaneous, slot,
                                 BlinkDraw::kOccursOrPosition);
-  return kSpontaneousSlotS * static_cast<double>(slot) +
-         kSpontaneousSlotMarginS +
-         (kSpontaneousSlotS - 2.0 * kSpontaneousSlotMarginS) * u;
+  return plan.slot_s * static_cast<double>(slot) + plan.slot_margin_s +
+         (plan.slot_s - 2.0 * plan.slot_margin_s) * u;
 }
 
 // The clip time at which fixation time reaches `fixation_s` (>= 0): in the
@@ -71,13 +70,13 @@ template <typename Visit>
 void VisitSpontaneousBlinks(const BlinkPlan& plan, double from_s, double to_s,
                             Visit visit) {
   if (!plan.enabled || !(from_s < to_s)) return;
-  const double first = std::floor(std::max(0.0, FixationTimeAt(plan, from_s)) /
-                                  kSpontaneousSlotS);
+  const double first =
+      std::floor(std::max(0.0, FixationTimeAt(plan, from_s)) / plan.slot_s);
   size_t hint = 0;
   for (double j = std::max(0.0, first - 1.0); j < kSpontaneousMaxSlot; ++j) {
     const uint64_t slot = static_cast<uint64_t>(j);
     const double start =
-        ClipTimeOfFixation(plan, SlotFixationTime(plan.seed, slot), &hint);
+        ClipTimeOfFixation(plan, SlotFixationTime(plan, slot), &hint);
     if (start >= to_s) break;
     if (start >= from_s) visit(SpontaneousBlinkAt(plan.seed, slot, start));
   }
@@ -135,10 +134,13 @@ double GazeBlinkProbability(double amplitude_deg) {
 }
 
 BlinkPlan MakeBlinkPlan(bool enabled, uint64_t seed,
-                        absl::Span<const BlinkShift> shifts) {
+                        absl::Span<const BlinkShift> shifts,
+                        double rate_per_min) {
   BlinkPlan plan;
   plan.enabled = enabled;
   plan.seed = seed;
+  plan.slot_s = 60.0 / rate_per_min;
+  plan.slot_margin_s = std::max(plan.slot_s / 8.0, kBlinkMaxDurationS / 2.0);
   if (!enabled) return plan;
 
   // Gaze-evoked blinks, in shift order, which is start order: each starts
@@ -247,7 +249,7 @@ BlinkCursor::Slot& SlotMemo(const BlinkPlan& plan, uint64_t slot,
   if (memo.slot != slot || memo.plan != &plan) {
     memo.slot = slot;
     memo.plan = &plan;
-    memo.fixation_s = SlotFixationTime(plan.seed, slot);
+    memo.fixation_s = SlotFixationTime(plan, slot);
     memo.start_s = std::numeric_limits<double>::quiet_NaN();
   }
   return memo;
@@ -272,7 +274,7 @@ double EyelidClosureAt(const BlinkPlan& plan, double t, BlinkCursor* cursor) {
   // current slot, or else in the one before (its blink lies at least the
   // margin before the current slot's start, so it has been reached).
   const double fixation = FixationTimeWithHint(plan, t, &c.window);
-  const double current = std::floor(fixation / kSpontaneousSlotS);
+  const double current = std::floor(fixation / plan.slot_s);
   if (current >= 0.0 && current < kSpontaneousMaxSlot) {
     uint64_t slot = static_cast<uint64_t>(current);
     BlinkCursor::Slot* memo = &SlotMemo(plan, slot, &c);

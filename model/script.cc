@@ -17,6 +17,8 @@
 #include "headeye/model/limits.h"
 #include "headeye/model/numbers.h"
 #include "model/internal/blinks.h"
+#include "model/internal/coordination.h"
+#include "model/internal/life.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
 #include "model/internal/script_plan.h"
@@ -53,6 +55,7 @@ constexpr const FieldLimit& kScriptFpsLimit = ScriptLimit(kFpsField);
 constexpr const FieldLimit& kEndTimeLimit = ScriptLimit(kEndTimeField);
 constexpr const FieldLimit& kFramesPerChunkLimit =
     ScriptLimit(kFramesPerChunkField);
+constexpr const FieldLimit& kBlinkRateLimit = ScriptLimit(kBlinkRateField);
 
 absl::Status ValidateFields(const GazeScript& script,
                             const OculomotorRange& range,
@@ -120,7 +123,21 @@ absl::Status ValidateFields(const GazeScript& script,
     return s;
   }
   if (absl::Status s = ValidateSynthesisMode(script.mode); !s.ok()) return s;
-  return CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
+  if (absl::Status s =
+          CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
+      !s.ok()) {
+    return s;
+  }
+  if (script.mode != SynthesisMode::kNatural &&
+      internal::AnyLife(script.life)) {
+    return FieldStatus(
+        absl::InvalidArgumentError(absl::StrCat(
+            kLifeField, " is for mode NATURAL only (all switches off in ",
+            std::string(SynthesisModeName(script.mode)), "); got a switch on")),
+        kLifeField);
+  }
+  return CheckField(kBlinkRateLimit, kBlinkRateField,
+                    script.blink_rate_per_min);
 }
 
 // Where a part is at local time t and P(t) there (model-spec sections 4 and
@@ -386,6 +403,14 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
       n.gaze_braking ? std::clamp(prev.gaze_remaining_s, kNaturalGazeBrakeMinS,
                                   kNaturalGazeBrakeMaxS)
                      : 0.0;
+  // Behaviour-spec 2.3: the head ends at h0 + r (target - h0) per axis;
+  // NATURAL turns it further where the eye would end outside its home
+  // range (docs/model.md, "Coordination"), whatever the start pose.
+  double head_end[2];
+  for (int c = 0; c < 2; ++c) {
+    head_end[c] = prev.head[c] + share[c] * (target[c] - prev.head[c]);
+  }
+  const bool home_clamped = internal::BringEyeHome(range, target, head_end);
   for (int c = 0; c < 2; ++c) {
     if (n.head_braking) {
       const double t = n.head_brake_s;
@@ -407,15 +432,12 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
     } else {
       n.gaze_brake_end_deg[c] = prev.gaze[c];
     }
-    // Behaviour-spec 2.3: the head ends at h0 + r (target - h0) per axis.
-    const double head_end =
-        prev.head[c] + share[c] * (target[c] - prev.head[c]);
-    n.head_change_deg[c] = head_end - n.head_brake_end_deg[c];
+    n.head_change_deg[c] = head_end[c] - n.head_brake_end_deg[c];
     n.gaze_change_deg[c] = target[c] - n.gaze_brake_end_deg[c];
   }
   // From rest the head's change is r * (target - h0) exactly, as the
   // single shift's s r A.
-  if (!n.head_braking) {
+  if (!n.head_braking && !home_clamped) {
     for (int c = 0; c < 2; ++c) {
       n.head_change_deg[c] = share[c] * (target[c] - prev.head[c]);
     }
@@ -426,12 +448,18 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   // off rest can exceed the tables' 90 degrees (up to 230): the same
   // duration as the single shift's when it is A, and peak velocities below
   // (15/8) / (1.15 * 2.2 ms/deg) = 741 deg/s at any amplitude.
+  // Where the single shift stretched its saccade for the head
+  // (coordination), this one is stretched in the same proportion.
   if (n.gaze_change_norm_deg != s->table_amplitude_deg) {
-    const double duration = kNaturalSaccadeDurationScale *
-                            MainSequenceDurationS(n.gaze_change_norm_deg);
+    const double stretch = g.natural.desired_gaze.duration_s /
+                           (kNaturalSaccadeDurationScale *
+                            MainSequenceDurationS(s->table_amplitude_deg));
+    const double main_sequence = kNaturalSaccadeDurationScale *
+                                 MainSequenceDurationS(n.gaze_change_norm_deg);
+    const double duration = main_sequence * stretch;
     n.desired_gaze.duration_s = duration;
     n.desired_gaze.end_s = n.desired_gaze.start_s + duration;
-    n.saccade_skew = SaccadeSkew(duration);
+    n.saccade_skew = SaccadeSkew(main_sequence);
   }
   n.head_brake_travel_deg = Norm2(n.head_brake_end_deg[0] - prev.head[0],
                                   n.head_brake_end_deg[1] - prev.head[1]);
@@ -812,7 +840,10 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
       blink_shifts.push_back(b);
     }
   }
-  plan.blinks = MakeBlinkPlan(script.blinks, script.seed, blink_shifts);
+  plan.blinks =
+      MakeBlinkPlan(script.blinks, script.seed, blink_shifts,
+                    script.blink_rate_per_min > 0 ? script.blink_rate_per_min
+                                                  : kDefaultBlinkRatePerMin);
   return plan;
 }
 

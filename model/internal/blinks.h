@@ -128,7 +128,11 @@ double GazeBlinkProbability(double amplitude_deg);
 // is cut into slots of kSpontaneousSlotS = 4 s, 15 per minute; slot j holds
 // one blink at fixation time 4 j + 0.5 + 3 u, u = the slot's position draw,
 // so consecutive spontaneous blinks are 1-7 s of fixation time apart (mean
-// 4 s) and never overlap.
+// 4 s) and never overlap. Another rate R a minute (GazeScript's
+// blink_rate_per_min) makes the slot S = 60 / R seconds and the margin
+// max(S / 8, kBlinkMaxDurationS / 2), so that blinks still never overlap:
+// slot j's blink at S j + margin + (S - 2 margin) u (at 15 a minute exactly
+// the numbers above).
 inline constexpr double kSpontaneousSlotS = 4.0;
 inline constexpr double kSpontaneousSlotMarginS = 0.5;
 // Slots from 2^52 on (beyond about 5.7e8 years of fixation) hold no blink,
@@ -171,6 +175,9 @@ struct GazeEvokedBlink {
 struct BlinkPlan {
   bool enabled = false;
   uint64_t seed = 0;
+  // The spontaneous slots' length and margin, seconds.
+  double slot_s = kSpontaneousSlotS;
+  double slot_margin_s = kSpontaneousSlotMarginS;
   // In increasing start_s, pairwise disjoint: a shift whose blink would
   // start before the previous gaze-evoked blink has ended, or after the next
   // onset, has none.
@@ -181,8 +188,10 @@ struct BlinkPlan {
 
 // Plans the blinks of a script whose shifts are `shifts` (in onset order).
 // O(K log K) time and O(K) memory for K shifts.
+// rate_per_min in [1, 60] sets the spontaneous blinks' resting rate.
 BlinkPlan MakeBlinkPlan(bool enabled, uint64_t seed,
-                        absl::Span<const BlinkShift> shifts);
+                        absl::Span<const BlinkShift> shifts,
+                        double rate_per_min = 15.0);
 
 // Fixation time at clip time t: the total length of the windows before t.
 double FixationTimeAt(const BlinkPlan& plan, double time_s);

@@ -31,6 +31,12 @@ namespace headeye {
 
 // --- The bounds --------------------------------------------------------------
 
+// Spontaneous blinks a minute (GazeScript.blink_rate_per_min): 0 means
+// kDefaultBlinkRatePerMin, else [kMinBlinkRatePerMin, kMaxBlinkRatePerMin].
+inline constexpr double kDefaultBlinkRatePerMin = 15.0;
+inline constexpr double kMinBlinkRatePerMin = 1.0;
+inline constexpr double kMaxBlinkRatePerMin = 60.0;
+
 inline constexpr double kMaxAbsAngleDeg = 90.0;   // Yaw in [-90, 90] degrees.
 inline constexpr double kMaxDisplayTimeS = 60.0;  // Display time <= 60 s.
 inline constexpr double kMaxFps = 1000.0;         // fps in (0, 1000] Hz.
@@ -74,6 +80,8 @@ inline constexpr char kStartEyeYawField[] = "start.eye_yaw_deg";
 inline constexpr char kStartEyePitchField[] = "start.eye_pitch_deg";
 inline constexpr char kEndTimeField[] = "end_time_s";
 inline constexpr char kFramesPerChunkField[] = "frames_per_chunk";
+inline constexpr char kLifeField[] = "life";
+inline constexpr char kBlinkRateField[] = "blink_rate_per_min";
 
 // --- The tables --------------------------------------------------------------
 
@@ -255,6 +263,14 @@ inline constexpr FieldLimit kGazeScriptLimits[] = {
      .max = kMaxScriptEndTimeS,
      .max_inclusive = true,
      .zero_means = "the end the targets imply"},
+    {.wire_name = kBlinkRateField,
+     .kind = FieldKind::kReal,
+     .unit = "blinks per minute",
+     .min = kMinBlinkRatePerMin,
+     .min_inclusive = true,
+     .max = kMaxBlinkRatePerMin,
+     .max_inclusive = true,
+     .zero_means = "15"},
     {.wire_name = kFramesPerChunkField,
      .kind = FieldKind::kInteger,
      .unit = "",
