@@ -17,7 +17,10 @@ namespace {
 constexpr int kDemandSamples = 160;
 // Bisection steps on the duration: a relative precision of about 1e-7.
 constexpr int kBisectionSteps = 24;
-// Growth steps in search of a feasible duration (x 1.5 each).
+// Growth steps in search of a feasible duration (x kGrowth each). From
+// rest the demand only falls as the saccade slows, so the first duration
+// that fits bounds the shortest.
+constexpr double kGrowth = 1.5;
 constexpr int kGrowthSteps = 60;
 
 }  // namespace
@@ -39,12 +42,8 @@ Coordination CoordinateShift(double amplitude_deg, double head_end_deg,
                              double head_duration_s, double limit_deg) {
   Coordination c{head_onset_s, main_sequence_s};
   const double a = amplitude_deg;
-  if (!(a > limit_deg)) return c;
-  // Freedman and Sparks (1997): in gaze shifts larger than the eye's range
-  // the head starts with or before the eye.
-  c.head_onset_s =
-      std::min(head_onset_s, std::max(0.0, eye_onset_s - kHeadLeadS));
   const double bound = limit_deg - kCoordinationMarginDeg;
+  if (!(a > bound)) return c;
   const auto head_at = [&](double t) {
     if (t < c.head_onset_s) return 0.0;
     if (!(head_duration_s > 0.0)) return head_end_deg;
@@ -62,12 +61,17 @@ Coordination CoordinateShift(double amplitude_deg, double head_end_deg,
     return true;
   };
   if (fits(main_sequence_s)) return c;
+  // Freedman and Sparks (1997): in gaze shifts larger than the eye's range
+  // the head starts with or before the eye.
+  c.head_onset_s =
+      std::min(head_onset_s, std::max(0.0, eye_onset_s - kHeadLeadS));
+  if (fits(main_sequence_s)) return c;
   double lo = main_sequence_s;
   double hi = main_sequence_s;
   int grow = 0;
   do {
     lo = hi;
-    hi *= 1.5;
+    hi *= kGrowth;
   } while (!fits(hi) && ++grow < kGrowthSteps);
   for (int k = 0; k < kBisectionSteps; ++k) {
     const double mid = lo + (hi - lo) / 2;

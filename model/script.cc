@@ -377,6 +377,98 @@ inline void NaturalEye(const NaturalShiftPlan& n, const NaturalPositions& pos,
   SoftLimitToOculomotorRange(range, WidthOf(n, pos), eye_yaw, eye_pitch);
 }
 
+// The coordination of a shift from wherever it starts (docs/model.md,
+// "Coordination"), as the single shift's: where the demand G* - H would
+// leave the eye's identity band (or, starting beyond it, go further out),
+// the head starts up to internal::kHeadLeadS before the eye and the desired
+// gaze's saccade is stretched, by bisection, until it stays inside. The
+// single shift's own coordination (already in *s from rest) passes the
+// check unchanged: its bound is half the margin looser.
+void CoordinateNaturalShift(const OculomotorRange& range, ShiftPlan* s) {
+  constexpr int kSamples = 160;
+  // Trial durations: d0 * kGrowth^k for k < kTrials (up to about 25 d0),
+  // the first that fits refined by bisection against the one before. The
+  // demand is not monotone in the duration (too slow a gaze lets the head
+  // push the eye out the other side), hence the grid.
+  constexpr double kGrowth = 1.05;
+  constexpr int kTrials = 67;
+  constexpr int kBisectionSteps = 20;
+  NaturalShiftPlan& n = s->natural;
+  PartPlan& head = s->head_movement;
+  const auto radius_at = [&](double tau) {
+    const NaturalPositions pos = NaturalPositionsAt(*s, tau);
+    return OculomotorRadius(range, pos.gaze[0] - pos.head[0],
+                            pos.gaze[1] - pos.head[1]);
+  };
+  const double bound =
+      std::max(1.0 - (n.width_full_deg + internal::kCoordinationMarginDeg / 2) /
+                         range.yaw_deg,
+               radius_at(0.0));
+  // After the desired gaze has stopped the demand target - H runs along a
+  // straight line to the eye's (home) end, so its largest radius is at an
+  // end: sampling up to the desired gaze's stop is enough. The largest
+  // radius, or the first one found above the bound if `stop_above`.
+  const auto worst = [&](bool stop_above) {
+    double w = 0.0;
+    for (int k = 1; k <= kSamples; ++k) {
+      w = std::max(w, radius_at(n.gaze_motion_end_s * k / kSamples));
+      if (stop_above && w > bound) break;
+    }
+    return w;
+  };
+  const auto fits = [&]() { return !(worst(true) > bound); };
+  if (fits()) return;
+  const auto set_duration = [&](double d) {
+    n.desired_gaze.duration_s = d;
+    n.desired_gaze.end_s = n.desired_gaze.start_s + d;
+    n.gaze_motion_end_s =
+        std::max(n.desired_gaze.end_s, n.gaze_braking ? n.gaze_brake_s : 0.0);
+  };
+  const auto set_onset = [&](double onset) {
+    head.start_s = onset;
+    head.end_s = head.start_s + head.duration_s;
+    n.head_motion_end_s =
+        std::max(head.end_s, n.head_braking ? n.head_brake_s : 0.0);
+  };
+  const double d0 = n.desired_gaze.duration_s;
+  const double table_onset = head.start_s;
+  const double lead_onset =
+      std::min(table_onset,
+               std::max(0.0, n.desired_gaze.start_s - internal::kHeadLeadS));
+  // The head with the eye first, then at its table onset; for each the
+  // shortest duration on the grid that fits.
+  double best_worst = kInfinity, best_onset = table_onset, best_d = d0;
+  for (const double onset : {lead_onset, table_onset}) {
+    set_onset(onset);
+    double previous = d0;
+    for (int k = 0; k < kTrials; ++k) {
+      const double d = k == 0 ? d0 : previous * kGrowth;
+      set_duration(d);
+      if (fits()) {
+        double lo = previous, hi = d;
+        for (int j = 0; k > 0 && j < kBisectionSteps; ++j) {
+          const double mid = lo + (hi - lo) / 2;
+          set_duration(mid);
+          (fits() ? hi : lo) = mid;
+        }
+        set_duration(hi);
+        return;
+      }
+      const double w = worst(false);
+      if (w < best_worst) {
+        best_worst = w;
+        best_onset = onset;
+        best_d = d;
+      }
+      previous = d;
+    }
+    if (lead_onset == table_onset) break;
+  }
+  // None fits (the pose leaves the eye no room): the least overshoot.
+  set_onset(best_onset);
+  set_duration(best_d);
+}
+
 // Plans the NATURAL part of shift *s, whose common fields and parts (from
 // the single shift `g` at its amplitude and display time) are set, from the
 // motion `prev` at its onset.
@@ -469,6 +561,7 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
       std::max(n.desired_gaze.end_s, n.gaze_braking ? n.gaze_brake_s : 0.0);
   n.head_motion_end_s =
       std::max(s->head_movement.end_s, n.head_braking ? n.head_brake_s : 0.0);
+  CoordinateNaturalShift(range, s);
 
   // Near the limit at the onset the width must continue from its previous
   // value (elsewhere the eye is the demand itself under any width).

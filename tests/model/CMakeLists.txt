@@ -21,6 +21,7 @@ add_executable(headeye_model_test
   script_scale_test.cc
   extreme_tables_test.cc
   clip_test.cc
+  coordination_test.cc
 )
 target_include_directories(headeye_model_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(headeye_model_test PRIVATE headeye::model GTest::gtest GTest::gmock GTest::gtest_main)

@@ -70,7 +70,8 @@ struct Shift {
 // The coordination (docs/model.md, "Coordination"), written again: the
 // head's share 0 up to 5 degrees rising along minimum jerk to the paper's
 // at 10, at least (A - 40) / A; beyond the eye's band (A > 45) the head
-// starts up to 0.1 s before the eye (not before 0) and the desired gaze
+// starts up to 0.1 s before the eye (not before 0) where the eye alone
+// would leave its band, and the desired gaze
 // lasts `gaze_duration_s` (the library's, whose bound tests check
 // separately; 0: the main sequence).
 inline Shift ShiftOf(double angle_deg, double display_time_s,
@@ -84,14 +85,23 @@ inline Shift ShiftOf(double angle_deg, double display_time_s,
   if (sh.a < 10) share *= Mj((sh.a - 5) / 5);
   if (sh.a > 40) share = std::max(share, (sh.a - 40) / sh.a);
   sh.head_end = share * sh.a;
-  if (sh.a > ref::kOmrDeg - kBandDeg) {
-    sh.tl.t_h2 = std::min(sh.tl.t_h2, std::max(0.0, sh.tl.t_e2 - 0.1));
-    sh.tl.t_h3 = sh.tl.t_h2 + sh.tl.d_h2;
-  }
   sh.d = kDurationScale * BahillDurationS(sh.a);
   sh.skew =
       kSkewLong + (kSkewShort - kSkewLong) *
                       std::exp(-(sh.d - kDurationScale * 0.021) / kSkewTauS);
+  // The head leads where the main-sequence saccade with the table's head
+  // would take the demand past OMR - w0 - 0.1 (sampled densely here).
+  double demand = 0;
+  for (int k = 1; k <= 4000; ++k) {
+    const double t = sh.tl.t_e2 + sh.d * k / 4000;
+    demand =
+        std::max(demand, sh.a * Skewed(k / 4000.0, sh.skew) -
+                             sh.head_end * Mj((t - sh.tl.t_h2) / sh.tl.d_h2));
+  }
+  if (demand > ref::kOmrDeg - kBandDeg - 0.1) {
+    sh.tl.t_h2 = std::min(sh.tl.t_h2, std::max(0.0, sh.tl.t_e2 - 0.1));
+    sh.tl.t_h3 = sh.tl.t_h2 + sh.tl.d_h2;
+  }
   if (gaze_duration_s > 0) sh.d = gaze_duration_s;
   // Landing: after G* has landed at t_g the eye is in its band once
   // d_f + R + w0 R / (R + R0) <= OMR (R the head's remaining travel, all

@@ -198,8 +198,8 @@ TEST(NaturalSweepTest, EveryFrameMatchesTheReference) {
     const GazeRequest& r = plan.request;
     const nref::Shift sh = nref::ShiftOf(
         r.angle_deg, r.display_time_s,
-        std::fabs(r.angle_deg) > 45 ? plan.natural.desired_gaze.duration_s
-                                    : 0.0);
+        std::fabs(r.angle_deg) > 44.9 ? plan.natural.desired_gaze.duration_s
+                                      : 0.0);
     ASSERT_NEAR(plan.eye_saccade.end_s, sh.landing, 1e-9) << "t_land";
     for (uint32_t i = 0; i < plan.frame_count; ++i) {
       const Frame f = EvaluateFrame(plan, i);

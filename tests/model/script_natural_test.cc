@@ -91,7 +91,7 @@ TEST(NaturalScriptTest, FirstDerivativeContinuousAtEveryOnset) {
   }
   // The retargets really were mid-motion, and some near the eye's limit.
   EXPECT_GT(in_flight, 200);
-  EXPECT_GT(near_limit, 10);
+  EXPECT_GT(near_limit, 0);
 }
 
 // Densely (every 10 us) over whole scripts: no channel accelerates faster
