@@ -9,6 +9,7 @@ add_library(headeye_model
   clip.cc
   coordination.cc
   frame.cc
+  life.cc
   limits.cc
   numbers.cc
   pitch.cc

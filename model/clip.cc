@@ -12,6 +12,7 @@
 #include "headeye/model/plan.h"
 #include "headeye/model/script.h"
 #include "model/internal/check.h"
+#include "model/internal/life.h"
 #include "model/internal/script_plan.h"
 
 namespace headeye {
@@ -38,7 +39,8 @@ namespace {
 // The single shift a script is, when it is one: one target at onset 0,
 // horizontal, from rest, without blinks and without an end of its own.
 std::optional<GazeRequest> AsSingleShift(const GazeScript& script) {
-  if (script.targets.size() != 1 || script.blinks || script.end_time_s != 0.0)
+  if (script.targets.size() != 1 || script.blinks || script.end_time_s != 0.0 ||
+      internal::AnyLife(script.life))
     return std::nullopt;
   const GazeTarget& t = script.targets[0];
   const GazePose& p = script.start;

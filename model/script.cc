@@ -267,6 +267,7 @@ inline double WidthAt(const NaturalShiftPlan& n, double travel, double tau) {
 struct NaturalPositions {
   double head[2], gaze[2];
   double tau, p_head, p_gaze;
+  double p_correction = 0.0;  // A corrective saccade's progress (life).
   int head_where;
 };
 inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
@@ -286,6 +287,12 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
     out.head[c] = qh + n.head_change_deg[c] * ph.p;
     out.gaze[c] = qg + n.gaze_change_deg[c] * pg.p;
   }
+  if (s.life.correcting) {
+    const Progress pc =
+        GazeProgress(s.life.correction, s.life.correction_skew, tau, false);
+    for (int c = 0; c < 2; ++c) out.gaze[c] += s.life.correction_deg[c] * pc.p;
+    out.p_correction = pc.p;
+  }
   out.tau = tau;
   out.p_head = ph.p;
   out.p_gaze = pg.p;
@@ -297,8 +304,14 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
 }
 
 // The soft limit's half-width at those positions, in [0, w0].
-inline double WidthOf(const NaturalShiftPlan& n, const NaturalPositions& pos) {
-  return WidthAt(n, TravelLeft(n, pos.p_head, pos.p_gaze, pos.tau), pos.tau);
+inline double WidthOf(const ShiftPlan& s, const NaturalPositions& pos) {
+  const NaturalShiftPlan& n = s.natural;
+  double travel = TravelLeft(n, pos.p_head, pos.p_gaze, pos.tau);
+  if (s.life.correcting) {
+    travel += s.life.correction_norm_deg -
+              s.life.correction_norm_deg * pos.p_correction;
+  }
+  return WidthAt(n, travel, pos.tau);
 }
 
 // The motion at tau, for the next shift to continue from. Positions are
@@ -323,6 +336,14 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
     if (n.gaze_braking && tau < n.gaze_brake_s) {
       m.gaze_v[c] += n.gaze_brake[c].Velocity(tau);
       m.gaze_a[c] += n.gaze_brake[c].Acceleration(tau);
+    }
+  }
+  if (s.life.correcting) {
+    const Progress pc =
+        GazeProgress(s.life.correction, s.life.correction_skew, tau, true);
+    for (int c = 0; c < 2; ++c) {
+      m.gaze_v[c] += s.life.correction_deg[c] * pc.v;
+      m.gaze_a[c] += s.life.correction_deg[c] * pc.a;
     }
   }
   // d(width)/dtau: w = w0 R / (R + R0), dw/dR = w0 R0 / (R + R0)^2.
@@ -355,7 +376,7 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
     width_v =
         (1.0 - beta) * held_v + beta * width_v + beta_v * (travel_width - held);
   }
-  m.width = WidthOf(n, pos);
+  m.width = WidthOf(s, pos);
   m.width_v = width_v;
   m.head_remaining_s = std::max(0.0, n.head_motion_end_s - tau);
   m.gaze_remaining_s = std::max(0.0, n.gaze_motion_end_s - tau);
@@ -366,15 +387,16 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
 // Inside the band's inner edge for the widest band (w0) the soft limit is
 // the identity for every width, so the width is not needed there; the
 // result is the same to the bit as computing it.
-inline void NaturalEye(const NaturalShiftPlan& n, const NaturalPositions& pos,
+inline void NaturalEye(const ShiftPlan& s, const NaturalPositions& pos,
                        const OculomotorRange& range, double* eye_yaw,
                        double* eye_pitch) {
+  const NaturalShiftPlan& n = s.natural;
   *eye_yaw = pos.gaze[0] - pos.head[0];
   *eye_pitch = pos.gaze[1] - pos.head[1];
   if (InsideSoftLimitBand(range, n.width_full_deg, *eye_yaw, *eye_pitch)) {
     return;
   }
-  SoftLimitToOculomotorRange(range, WidthOf(n, pos), eye_yaw, eye_pitch);
+  SoftLimitToOculomotorRange(range, WidthOf(s, pos), eye_yaw, eye_pitch);
 }
 
 // The coordination of a shift from wherever it starts (docs/model.md,
@@ -473,7 +495,8 @@ void CoordinateNaturalShift(const OculomotorRange& range, ShiftPlan* s) {
 // the single shift `g` at its amplitude and display time) are set, from the
 // motion `prev` at its onset.
 void PlanNaturalShift(const GazePlan& g, const Motion& prev,
-                      const OculomotorRange& range, ShiftPlan* s) {
+                      const OculomotorRange& range, double aim_scale,
+                      ShiftPlan* s) {
   NaturalShiftPlan& n = s->natural;
   n.desired_gaze = g.natural.desired_gaze;
   n.saccade_skew = g.natural.saccade_skew;
@@ -526,6 +549,8 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
     }
     n.head_change_deg[c] = head_end[c] - n.head_brake_end_deg[c];
     n.gaze_change_deg[c] = target[c] - n.gaze_brake_end_deg[c];
+    // Life: the primary saccade aims short or long of the target.
+    if (aim_scale != 1.0) n.gaze_change_deg[c] *= aim_scale;
   }
   // From rest the head's change is r * (target - h0) exactly, as the
   // single shift's s r A.
@@ -562,6 +587,23 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   n.head_motion_end_s =
       std::max(s->head_movement.end_s, n.head_braking ? n.head_brake_s : 0.0);
   CoordinateNaturalShift(range, s);
+  // Life: the corrective saccade from where the primary lands to the
+  // target, landing a draw's time after the primary's end.
+  ShiftLifePlan& life = s->life;
+  if (life.correcting) {
+    for (int c = 0; c < 2; ++c) {
+      life.correction_deg[c] =
+          target[c] - (n.gaze_brake_end_deg[c] + n.gaze_change_deg[c]);
+    }
+    life.correction_norm_deg =
+        Norm2(life.correction_deg[0], life.correction_deg[1]);
+    const double d = internal::SmallSaccadeDurationS(life.correction_norm_deg);
+    life.correction.duration_s = d;
+    life.correction.end_s = n.desired_gaze.end_s + life.correction.end_s;
+    life.correction.start_s = life.correction.end_s - d;
+    life.correction_skew = SaccadeSkew(d);
+    n.gaze_motion_end_s = std::max(n.gaze_motion_end_s, life.correction.end_s);
+  }
 
   // Near the limit at the onset the width must continue from its previous
   // value (elsewhere the eye is the demand itself under any width).
@@ -585,7 +627,7 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   // stop if never.
   const auto in_band = [&](double tau) {
     const NaturalPositions pos = NaturalPositionsAt(*s, tau);
-    return InsideSoftLimitBand(range, WidthOf(n, pos),
+    return InsideSoftLimitBand(range, WidthOf(*s, pos),
                                pos.gaze[0] - pos.head[0],
                                pos.gaze[1] - pos.head[1]);
   };
@@ -621,7 +663,7 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
                           double tau, Frame* f) {
   const NaturalPositions pos = NaturalPositionsAt(s, tau);
   double eye_yaw, eye_pitch;
-  NaturalEye(s.natural, pos, range, &eye_yaw, &eye_pitch);
+  NaturalEye(s, pos, range, &eye_yaw, &eye_pitch);
   f->head_yaw_deg = pos.head[0] + 0.0;
   f->eye_yaw_deg = eye_yaw + 0.0;
   f->gaze_yaw_deg = pos.head[0] + eye_yaw + 0.0;
@@ -690,6 +732,25 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
                                          : HeadPhase::kHold;
 }
 
+// The fixational offset (microsaccades, drift, and the handover of the
+// previous shift's) of shift k at local time tau, with its velocity.
+struct FixationalOffset {
+  double p[2] = {0.0, 0.0}, v[2] = {0.0, 0.0};
+};
+inline FixationalOffset FixationalOffsetAt(uint64_t seed, const ShiftPlan& s,
+                                           size_t k, double tau) {
+  FixationalOffset o;
+  const internal::FixationalMotion m = internal::FixationalMotionAt(
+      seed, k, s.life.fixation_start_s, s.onset_s + tau);
+  const double fade = std::exp(-tau / internal::kLifeHandoverS);
+  for (int c = 0; c < 2; ++c) {
+    const double v0 = s.life.handover_v[c];
+    o.p[c] = m.p[c] + v0 * tau * fade;
+    o.v[c] = m.v[c] + v0 * fade * (1.0 - tau / internal::kLifeHandoverS);
+  }
+  return o;
+}
+
 GazePose PoseOf(const Frame& f) {
   GazePose p;
   p.head_yaw_deg = f.head_yaw_deg;
@@ -754,7 +815,7 @@ absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
         kTargetsField, "[", k, "]: the model's tables cannot plan this shift: ",
         made.status().message()));
   }
-  const GazePlan& g = *made;
+  GazePlan g = *made;
   s.model_display_time_s = g.model_display_time_s;
   s.head_share = g.head_share;
   s.head_share_pitch = kVerticalHeadShareRatio * g.head_share;
@@ -788,7 +849,30 @@ absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
       break;
   }
   if (script.mode == SynthesisMode::kNatural) {
-    PlanNaturalShift(g, motion, range, &s);
+    // Life (docs/model.md, "Life"): each draw keyed by k alone.
+    const Life& life = script.life;
+    double aim_scale = 1.0;
+    if (life.variability) {
+      // The eye's latency varies, the head's onset moving with it.
+      const double t_e2 = g.natural.desired_gaze.start_s;
+      const double delta =
+          t_e2 * internal::LatencyFactor(script.seed, k) - t_e2;
+      g.natural.desired_gaze.start_s = t_e2 + delta;
+      g.natural.desired_gaze.end_s =
+          g.natural.desired_gaze.start_s + g.natural.desired_gaze.duration_s;
+      s.head_movement.start_s = std::max(0.0, s.head_movement.start_s + delta);
+      s.head_movement.end_s =
+          s.head_movement.start_s + s.head_movement.duration_s;
+      aim_scale *= internal::AmplitudeFactor(script.seed, k);
+    }
+    if (life.corrective_saccades &&
+        s.amplitude_deg > internal::kCorrectiveMinDeg) {
+      aim_scale *= 1.0 - internal::UndershootFraction(script.seed, k);
+      s.life.correcting = true;
+      // PlanNaturalShift places it from the primary's end.
+      s.life.correction.end_s = internal::CorrectionLandingS(script.seed, k);
+    }
+    PlanNaturalShift(g, motion, range, aim_scale, &s);
   }
   return s;
 }
@@ -823,6 +907,14 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     cursor->shift = static_cast<size_t>(k);
     const ShiftPlan& s = plan.shifts[cursor->shift];
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
+    if (plan.script.life.microsaccades) {
+      const FixationalOffset o = FixationalOffsetAt(
+          plan.script.seed, s, static_cast<size_t>(k), t - s.onset_s);
+      f->eye_yaw_deg += o.p[0];
+      f->eye_pitch_deg += o.p[1];
+      f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
+      f->gaze_pitch_deg = f->head_pitch_deg + f->eye_pitch_deg + 0.0;
+    }
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
@@ -832,8 +924,15 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
   f->right_eye_yaw_deg = f->eye_yaw_deg;
   f->left_eye_pitch_deg = f->eye_pitch_deg;
   f->right_eye_pitch_deg = f->eye_pitch_deg;
+  const Life& life = plan.script.life;
+  if (life.lids_follow_gaze) {
+    f->upper_lid_deg = internal::UpperLidOf(f->eye_pitch_deg);
+  }
   if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
+    if (life.blink_eye_dip && f->eyelid_closure > 0.0) {
+      internal::ApplyBlinkDip(f->eyelid_closure, f);
+    }
   }
 }
 
@@ -881,6 +980,8 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   Motion motion = RestMotion(pose);
   const bool natural = script.mode == SynthesisMode::kNatural;
   double implied_end = 0.0;
+  const bool micro = natural && script.life.microsaccades;
+  double handover_v[2] = {0.0, 0.0};
   for (size_t k = 0; k < k_count; ++k) {
     if (k > 0) {
       const ShiftPlan& previous = plan.shifts[k - 1];
@@ -889,10 +990,28 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
       EvaluateShift(previous, script.mode, range, tau, &f);
       pose = PoseOf(f);
       if (natural) motion = NaturalMotionAt(previous, tau);
+      if (micro) {
+        // The fixational offset at this onset becomes part of the pose the
+        // next shift starts from; its velocity fades out over the shift.
+        const FixationalOffset o =
+            FixationalOffsetAt(script.seed, previous, k - 1, tau);
+        pose.eye_yaw_deg += o.p[0];
+        pose.eye_pitch_deg += o.p[1];
+        for (int c = 0; c < 2; ++c) {
+          motion.gaze[c] += o.p[c];
+          handover_v[c] = o.v[c];
+        }
+      }
     }
     absl::StatusOr<ShiftPlan> shift =
         PlanShift(script, k, pose, motion, range, tables);
     if (!shift.ok()) return shift.status();
+    if (micro) {
+      shift->life.fixation_start_s = shift->onset_s + shift->eye_saccade.end_s +
+                                     internal::kMicrosaccadeDelayS;
+      shift->life.handover_v[0] = handover_v[0];
+      shift->life.handover_v[1] = handover_v[1];
+    }
     plan.shifts.push_back(*std::move(shift));
     plan.onsets_s.push_back(script.targets[k].onset_s);
     implied_end = std::max(implied_end, plan.shifts.back().end_s);
@@ -995,9 +1114,14 @@ void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
         size_t i = before <= first ? 0 : static_cast<size_t>(before - first);
         for (; i < out.size() && out[i].time_s < blink.end_s; ++i) {
           Frame& f = out[i];
-          if (f.time_s >= blink.start_s) {
+          // A frame inside two blinks is visited twice: the dip applies
+          // once, to the frame as evaluated without it.
+          if (f.time_s >= blink.start_s && f.eyelid_closure == 0.0) {
             f.eyelid_closure =
                 EyelidClosureAt(plan.blinks, f.time_s, &cursor.blinks);
+            if (plan.script.life.blink_eye_dip && f.eyelid_closure > 0.0) {
+              internal::ApplyBlinkDip(f.eyelid_closure, &f);
+            }
           }
         }
       });

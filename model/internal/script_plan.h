@@ -13,6 +13,7 @@
 #define HEADEYE_MODEL_INTERNAL_SCRIPT_PLAN_H_
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -99,6 +100,24 @@ inline constexpr double kNaturalGazeBrakeMaxS = 0.1;
 // the new shift's, seconds (along MinimumJerk).
 inline constexpr double kNaturalWidthBlendS = 0.05;
 
+// NATURAL's life in one shift (model/internal/life.h, docs/model.md,
+// "Life"); inert with the switches off.
+struct ShiftLifePlan {
+  // Microsaccades and drift from this clip time on (+infinity: none).
+  double fixation_start_s = std::numeric_limits<double>::infinity();
+  // The fixational velocity (yaw, pitch, deg/s) the previous shift had at
+  // this onset, fading out as v tau e^(-tau / kLifeHandoverS).
+  double handover_v[2] = {0.0, 0.0};
+  // A corrective saccade: correction_deg (per axis) added to the desired
+  // gaze along the skewed minimum jerk over `correction` (times from the
+  // onset).
+  bool correcting = false;
+  PartPlan correction;
+  double correction_skew = 0.5;
+  double correction_deg[2] = {0.0, 0.0};
+  double correction_norm_deg = 0.0;
+};
+
 // One shift of a planned script: everything frame evaluation needs, fixed
 // from the state at its onset (behaviour-spec 2.3).
 struct ShiftPlan {
@@ -146,6 +165,7 @@ struct ShiftPlan {
   double end_s = 0.0;
   // NATURAL only.
   NaturalShiftPlan natural;
+  ShiftLifePlan life;
 };
 
 namespace internal {
