@@ -22,6 +22,7 @@ add_executable(headeye_model_test
   extreme_tables_test.cc
   clip_test.cc
   coordination_test.cc
+  life_test.cc
 )
 target_include_directories(headeye_model_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(headeye_model_test PRIVATE headeye::model GTest::gtest GTest::gmock GTest::gtest_main)
