@@ -95,6 +95,10 @@ struct CliOptions {
   // with blinks).
   std::optional<bool> blinks;
   std::optional<uint64_t> seed;
+  // --life: every life switch on (a script's own switches are kept
+  // otherwise; on synth, the shift becomes the one-target script, which
+  // alone carries life on the wire).
+  bool life = false;
   // Whether --mode and --start-frame were given (a script has its own).
   bool mode_given = false;
   bool start_frame_given = false;

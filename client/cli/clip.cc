@@ -78,6 +78,7 @@ absl::StatusOr<ScriptOverrides> ScriptOverridesFrom(const CliOptions& options) {
   }
   overrides.blinks = options.blinks;
   overrides.seed = options.seed;
+  overrides.life = options.life;
   if (options.start_frame_given) {
     overrides.start_frame = options.request.start_frame;
   }
@@ -103,6 +104,14 @@ absl::StatusOr<ClipInput> ParseScriptClip(const std::string& json,
   }
   if (overrides.blinks.has_value()) proto.set_blinks(*overrides.blinks);
   if (overrides.seed.has_value()) proto.set_seed(*overrides.seed);
+  if (overrides.life) {
+    v1::Life* life = proto.mutable_life();
+    life->set_microsaccades(true);
+    life->set_lids_follow_gaze(true);
+    life->set_blink_eye_dip(true);
+    life->set_corrective_saccades(true);
+    life->set_variability(true);
+  }
   absl::StatusOr<GazeScript> script = ScriptFor(proto, model);
   if (!script.ok()) return ScriptError(script.status());
   return ScriptClip(*script,
@@ -131,10 +140,18 @@ absl::StatusOr<ClipInput> ReadScriptClip(const std::string& path,
   return ParseScriptClip(json, overrides, model);
 }
 
-GazeScript ScriptForRequest(const GazeRequest& request, uint64_t seed) {
+GazeScript ScriptForRequest(const GazeRequest& request, uint64_t seed,
+                            bool blinks, bool life) {
   GazeScript script = SingleShift(request);
-  script.blinks = true;
+  script.blinks = blinks;
   script.seed = seed;
+  if (life) {
+    script.life = {.microsaccades = true,
+                   .lids_follow_gaze = true,
+                   .blink_eye_dip = true,
+                   .corrective_saccades = true,
+                   .variability = true};
+  }
   return script;
 }
 

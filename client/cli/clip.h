@@ -47,6 +47,7 @@ struct ScriptOverrides {
   std::optional<bool> blinks;
   std::optional<uint64_t> seed;
   std::optional<uint32_t> start_frame;
+  bool life = false;  // --life: every life switch on.
 };
 
 // The overrides of `options` (INVALID_ARGUMENT for a bad --mode).
@@ -70,8 +71,10 @@ absl::StatusOr<ClipInput> ParseScriptClip(const std::string& json,
                                           const ModelChoice& model);
 
 // The one-target script of `request` (onset 0, from rest, pitch 0) with
-// blinks on and `seed`: what `synth --blinks` synthesizes.
-GazeScript ScriptForRequest(const GazeRequest& request, uint64_t seed);
+// `blinks`, every life switch if `life`, and `seed`: what `synth --blinks`
+// and `synth --life` synthesize.
+GazeScript ScriptForRequest(const GazeRequest& request, uint64_t seed,
+                            bool blinks = true, bool life = false);
 
 // Frames [start_frame, N) of `clip` from `client` into `sink`; errors
 // reworded for the user: a request's field leads with its flag

@@ -57,25 +57,27 @@ const std::vector<Command>& Commands() {
   static const auto* const kCommands = new std::vector<Command>{
       {"synth",
        "--angle DEG --display-time S --fps HZ [--mode M] [--blinks]\n"
-       "[--seed N] [--start-frame K] [--format F] [--out FILE]",
-       "write one gaze shift's frames (glb needs --out); --blinks makes it\n"
-       "the one-target script with blinks (and the script's columns)",
+       "[--life] [--seed N] [--start-frame K] [--format F] [--out FILE]",
+       "write one gaze shift's frames (glb needs --out); --blinks and --life\n"
+       "make it the one-target script with blinks or NATURAL's life (and\n"
+       "the script's columns)",
        WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
-                    "--start-frame", "--blinks", "--seed", "--format",
+                    "--start-frame", "--blinks", "--life", "--seed", "--format",
                     "--out"}),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
        }},
       {"script",
-       "FILE.json|- [--mode M] [--blinks] [--seed N] [--start-frame K]\n"
+       "FILE.json|- [--mode M] [--blinks] [--life] [--seed N] [--start-frame "
+       "K]\n"
        "[--format F] [--out FILE]",
        "write a gaze script's frames: proto3 JSON of headeye.v1.GazeScript\n"
        "(targets with onset_s, yaw_deg, pitch_deg, display_time_s; start\n"
        "pose; fps; mode; end_time_s; blinks; seed), read strictly (no\n"
        "trailing commas, single quotes or fields given twice); see\n"
        "examples/scripts/",
-       WithBackEnd({"--mode", "--start-frame", "--blinks", "--seed", "--format",
-                    "--out"}),
+       WithBackEnd({"--mode", "--start-frame", "--blinks", "--life", "--seed",
+                    "--format", "--out"}),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
        },

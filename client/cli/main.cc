@@ -75,6 +75,11 @@ ABSL_FLAG(bool, blinks, false,
           "synth, script: gaze-evoked and spontaneous blinks in the "
           "eyelid_closure channel (synth then writes the script columns); "
           "turns them on for a script whose own \"blinks\" is false.");
+ABSL_FLAG(bool, life, false,
+          "synth, script: every NATURAL life switch (microsaccades and "
+          "drift, lids following the gaze, the blink's eye dip, corrective "
+          "saccades, variability), seeded by --seed; synth then writes the "
+          "one-target script. Needs --mode natural (or a NATURAL script).");
 ABSL_FLAG(std::string, script, "",
           "plot: draw the gaze script in this file (proto3 JSON of "
           "headeye.v1.GazeScript, - for standard input) instead of one "
@@ -428,6 +433,7 @@ int main(int argc, char** argv) {
   options.script_path =
       command->positional == 1 ? (*positional)[1] : absl::GetFlag(FLAGS_script);
   if (absl::GetFlag(FLAGS_blinks)) options.blinks = true;
+  options.life = absl::GetFlag(FLAGS_life);
   if (const std::optional<std::string> seed = absl::GetFlag(FLAGS_seed)) {
     uint64_t value = 0;
     if (!absl::SimpleAtoi(*seed, &value)) {

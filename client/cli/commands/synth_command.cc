@@ -11,9 +11,13 @@ absl::StatusOr<SynthOptions> SynthOptionsFrom(const CliOptions& options,
   absl::StatusOr<GazeRequest> request = BuildRequest(options.request);
   if (!request.ok()) return request.status();
   SynthOptions synth;
+  // Blinks and life exist only for scripts: the shift becomes the
+  // one-target script, which from rest is the same shift.
+  const bool blinks = options.blinks.value_or(false);
   synth.clip =
-      options.blinks.value_or(false)
-          ? ScriptClip(ScriptForRequest(*request, options.seed.value_or(0)),
+      blinks || options.life
+          ? ScriptClip(ScriptForRequest(*request, options.seed.value_or(0),
+                                        blinks, options.life),
                        options.request.start_frame)
           : ShiftClip(*request, options.request.start_frame);
   synth.output.format = options.format;

@@ -16,7 +16,8 @@ namespace headeye::cli {
 
 struct SynthOptions {
   // The shift of --angle, --display-time, --fps, --mode from
-  // --start-frame; with --blinks (and --seed) ScriptForRequest's script.
+  // --start-frame; with --blinks or --life (and --seed) ScriptForRequest's
+  // script.
   ClipInput clip;
   FrameOutput output;  // --format, --out.
 };
