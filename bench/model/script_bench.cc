@@ -14,7 +14,8 @@
 //    one's place);
 //  - Script/<mode>/10000targets_1h_1000fps_blinks: the contract's limit,
 //    3,600,000 frames per clip, streamed in chunks of 4096;
-//  - MakeScriptPlan/<mode>/10000targets: planning that script.
+//  - MakeScriptPlan/<mode>/10000targets: planning that script;
+//  - the NATURAL rows again with every life switch on (suffix _life).
 // Each reports items_per_second = frames (or plans) per second on one core.
 
 #include <algorithm>
@@ -62,7 +63,7 @@ struct Checksum {
   void Add(const Frame& f) {
     angles += f.head_yaw_deg + f.eye_yaw_deg + f.gaze_yaw_deg +
               f.head_pitch_deg + f.eye_pitch_deg + f.gaze_pitch_deg +
-              f.eyelid_closure;
+              f.eyelid_closure + f.upper_lid_deg;
     other += static_cast<uint32_t>(f.eye_phase) * 4 +
              static_cast<uint32_t>(f.head_phase) + f.target_index;
   }
@@ -144,6 +145,43 @@ const int kRegistered = [] {
         [hour](benchmark::State& s) { BM_MakeScriptPlan(s, hour); })
         ->Unit(benchmark::kMillisecond);
   }
+  // NATURAL with every life switch on, beside the same scripts without
+  // (the NATURAL rows above).
+  const auto with_life = [](GazeScript s) {
+    s.life = {.microsaccades = true,
+              .lids_follow_gaze = true,
+              .blink_eye_dip = true,
+              .corrective_saccades = true,
+              .variability = true};
+    return s;
+  };
+  const GazeScript one = with_life(OneTarget(SynthesisMode::kNatural));
+  benchmark::RegisterBenchmark(
+      "Script/NATURAL/1target_55deg_2s_60fps_life",
+      [one](benchmark::State& s) { BM_ScriptFrames(s, one); });
+  for (bool blinks : {false, true}) {
+    const GazeScript game = with_life(
+        Spread(100, 120.0, 60.0, SynthesisMode::kNatural, blinks, 0.0));
+    const std::string name =
+        std::string("Script/NATURAL/100targets_2min_60fps") +
+        (blinks ? "_blinks" : "") + "_life";
+    benchmark::RegisterBenchmark(name.c_str(), [game](benchmark::State& s) {
+      BM_ScriptFrames(s, game);
+    });
+    benchmark::RegisterBenchmark(
+        (name + "_chunked").c_str(),
+        [game](benchmark::State& s) { BM_ScriptChunks(s, game); });
+  }
+  const GazeScript hour = with_life(
+      Spread(10000, 3599.0, 1000.0, SynthesisMode::kNatural, true, 3599.999));
+  benchmark::RegisterBenchmark(
+      "Script/NATURAL/10000targets_1h_1000fps_blinks_life",
+      [hour](benchmark::State& s) { BM_ScriptChunks(s, hour); })
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(
+      "MakeScriptPlan/NATURAL/10000targets_life",
+      [hour](benchmark::State& s) { BM_MakeScriptPlan(s, hour); })
+      ->Unit(benchmark::kMillisecond);
   return 0;
 }();
 

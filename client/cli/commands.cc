@@ -90,12 +90,13 @@ const std::vector<Command>& Commands() {
        }},
       {"plot",
        "(--angle DEG --display-time S --fps HZ [--mode M] [--compare-modes]\n"
-       "| --script FILE.json) [--velocity] --out FILE.svg|FILE.png",
+       "| --script FILE.json [--blinks] [--life] [--seed N]) [--velocity]\n"
+       "--out FILE.svg|FILE.png",
        "draw head, eye and gaze against time with the phases: one shift,\n"
        "the three modes side by side, or a script with its targets and lids",
        WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
                     "--start-frame", "--compare-modes", "--script", "--blinks",
-                    "--seed", "--velocity", "--out"}),
+                    "--life", "--seed", "--velocity", "--out"}),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &PlotOptionsFrom, &RunPlot);
        }},

@@ -174,6 +174,24 @@ const ErrorRow kErrorRows[] = {
        s->mutable_targets(1)->set_onset_s(3599.5);
      },
      grpc::INVALID_ARGUMENT, "fps", "3600001"},
+    // Life is NATURAL's alone; an unspecified mode is GAZE_LOCKED.
+    {"LifeInGazeLocked",
+     [](v1::GazeScript* s) { s->mutable_life()->set_microsaccades(true); },
+     grpc::INVALID_ARGUMENT, "life", "NATURAL"},
+    {"LifeInPaper",
+     [](v1::GazeScript* s) {
+       s->set_mode(v1::SYNTHESIS_MODE_PAPER);
+       s->mutable_life()->set_lids_follow_gaze(true);
+     },
+     grpc::INVALID_ARGUMENT, "life", "NATURAL"},
+    {"BlinkRateTooHigh",
+     [](v1::GazeScript* s) { s->set_blink_rate_per_min(61); },
+     grpc::INVALID_ARGUMENT, "blink_rate_per_min", "[1, 60]"},
+    {"BlinkRateBelowOne",
+     [](v1::GazeScript* s) { s->set_blink_rate_per_min(0.5); },
+     grpc::INVALID_ARGUMENT, "blink_rate_per_min", "[1, 60]"},
+    {"BlinkRateNaN", [](v1::GazeScript* s) { s->set_blink_rate_per_min(kNaN); },
+     grpc::INVALID_ARGUMENT, "blink_rate_per_min", "blink_rate_per_min"},
     {"FramesPerChunkTooLarge",
      [](v1::GazeScript* s) { s->set_frames_per_chunk(4097); },
      grpc::INVALID_ARGUMENT, "frames_per_chunk", "frames_per_chunk"},
@@ -325,6 +343,36 @@ TEST_F(SharedServerTest, BlinksAndPitchReachTheWire) {
   EXPECT_GT(max_closure, 0.5);  // At least one blink closes the lids.
   EXPECT_GT(max_pitch, 1.0);
   EXPECT_EQ(max_target, script.targets.size() - 1);
+}
+
+// NATURAL's life over the wire: the lids follow the eyes' pitch, the
+// microsaccades move the gaze during fixations, and the frames are the
+// model's.
+TEST_F(SharedServerTest, LifeReachesTheWire) {
+  v1::GazeScript proto = GoodScript();
+  proto.set_mode(v1::SYNTHESIS_MODE_NATURAL);
+  proto.set_end_time_s(4.0);
+  proto.set_seed(5);
+  v1::Life* life = proto.mutable_life();
+  life->set_microsaccades(true);
+  life->set_lids_follow_gaze(true);
+  const ScriptResult got = ReadScript(*server_->NewStub(), proto);
+  ASSERT_TRUE(got.status.ok());
+  double max_lid = 0;
+  for (const auto& chunk : got.chunks) {
+    for (const auto& f : chunk.frames()) {
+      max_lid = std::max(max_lid, std::fabs(f.upper_lid_deg()));
+      ASSERT_EQ(f.upper_lid_deg(),
+                (f.eye_pitch_deg() < 0 ? 1.0 : 0.7) * f.eye_pitch_deg() + 0.0);
+    }
+  }
+  EXPECT_GT(max_lid, 5.0);
+  // The last frame is held on the target only to within the
+  // microsaccades' 1 deg, and not exactly: life moves it.
+  const auto& last =
+      got.chunks.back().frames(got.chunks.back().frames_size() - 1);
+  EXPECT_LT(std::fabs(last.gaze_yaw_deg() + 20), 1.0);
+  EXPECT_NE(last.gaze_yaw_deg(), -20.0);
 }
 
 // The cap is an hour at the highest rate: end_time_s 3600 at 1000 fps is
