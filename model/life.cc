@@ -28,18 +28,8 @@ double MicroDraw(uint64_t seed, uint64_t k, uint64_t m, uint64_t draw) {
   return LifeUniform(seed, LifeStream::kMicrosaccades, (k << 32) + m, draw);
 }
 
-// Slot m's anchor (m >= 1; A_0 is the target, 0) and drift velocity.
-struct Slot {
-  double anchor[2] = {0, 0};
-  double velocity[2] = {0, 0};
-  double start_s = 0.0;     // Microsaccade m's onset (m >= 1), clip time.
-  double end_s = 0.0;       // Its end, where drift m starts.
-  double duration_s = 0.0;  // Its duration.
-  double skew = 0.5;
-};
-
-Slot AnchorAndDrift(uint64_t seed, uint64_t k, uint64_t m) {
-  Slot s;
+MicroSlot AnchorAndDrift(uint64_t seed, uint64_t k, uint64_t m) {
+  MicroSlot s;
   if (m > 0) {
     const double r = kMicrosaccadeAnchorDeg *
                      std::sqrt(MicroDraw(seed, k, m, kAnchorRadius));
@@ -55,13 +45,14 @@ Slot AnchorAndDrift(uint64_t seed, uint64_t k, uint64_t m) {
   return s;
 }
 
-Slot SlotOf(uint64_t seed, uint64_t k, uint64_t m, double fixation_start_s) {
-  Slot s = AnchorAndDrift(seed, k, m);
+MicroSlot SlotOfImpl(uint64_t seed, uint64_t k, uint64_t m,
+                     double fixation_start_s) {
+  MicroSlot s = AnchorAndDrift(seed, k, m);
   if (m == 0) {
     s.end_s = fixation_start_s;
     return s;
   }
-  const Slot before = AnchorAndDrift(seed, k, m - 1);
+  const MicroSlot before = AnchorAndDrift(seed, k, m - 1);
   s.start_s = fixation_start_s +
               kMicrosaccadeSlotS * (static_cast<double>(m - 1) +
                                     0.5 * MicroDraw(seed, k, m, kStart));
@@ -73,7 +64,7 @@ Slot SlotOf(uint64_t seed, uint64_t k, uint64_t m, double fixation_start_s) {
 }
 
 // Drift m at clip time t: position, velocity, acceleration per axis.
-FixationalMotion DriftAt(const Slot& s, uint64_t m, double t) {
+FixationalMotion DriftAt(const MicroSlot& s, uint64_t m, double t) {
   FixationalMotion d;
   const double x = t - s.end_s;
   for (int c = 0; c < 2; ++c) {
@@ -138,29 +129,35 @@ double SmallSaccadeDurationS(double amplitude_deg) {
   return main > by_velocity ? main : by_velocity;
 }
 
-FixationalMotion FixationalMotionAt(uint64_t seed, uint64_t k,
-                                    double fixation_start_s, double t) {
-  FixationalMotion out;
-  if (!(t > fixation_start_s)) return out;
-  const double x = t - fixation_start_s;
-  const double c = std::floor(x / kMicrosaccadeSlotS);
-  if (!(c < 4294967295.0)) return out;  // Beyond 100 years of fixation.
-  uint64_t m = static_cast<uint64_t>(c) + 1;
-  Slot s = SlotOf(seed, k, m, fixation_start_s);
-  if (t < s.start_s) {
-    --m;
-    s = SlotOf(seed, k, m, fixation_start_s);
+MicroSlot MicroSlotOf(uint64_t seed, uint64_t k, uint64_t m,
+                      double fixation_start_s) {
+  return SlotOfImpl(seed, k, m, fixation_start_s);
+}
+
+std::vector<MicroSlot> MicroSlotsUntil(uint64_t seed, uint64_t k,
+                                       double fixation_start_s,
+                                       double until_s) {
+  std::vector<MicroSlot> slots;
+  if (!(until_s > fixation_start_s)) return slots;
+  for (uint64_t m = 0; m < kMaxMicroSlots; ++m) {
+    slots.push_back(SlotOfImpl(seed, k, m, fixation_start_s));
+    if (m > 0 && !(slots.back().start_s < until_s)) break;
   }
-  const FixationalMotion now = DriftAt(s, m, t);
-  if (m == 0 || !(t < s.end_s)) return now;
+  return slots;
+}
+
+FixationalMotion FixationalMotionOf(const MicroSlot& before,
+                                    const MicroSlot& at, uint64_t m, double t) {
+  const FixationalMotion now = DriftAt(at, m, t);
+  if (m == 0 || !(t < at.end_s)) return now;
   // During microsaccade m: (1 - P) drift_(m-1) + P drift_m.
-  const Slot b = SlotOf(seed, k, m - 1, fixation_start_s);
-  const FixationalMotion was = DriftAt(b, m - 1, t);
-  const double u = (t - s.start_s) / s.duration_s;
-  const double p = SkewedMinimumJerk(u, s.skew);
-  const double pv = SkewedMinimumJerkVelocity(u, s.skew) / s.duration_s;
-  const double pa =
-      SkewedMinimumJerkAcceleration(u, s.skew) / (s.duration_s * s.duration_s);
+  const FixationalMotion was = DriftAt(before, m - 1, t);
+  const double u = (t - at.start_s) / at.duration_s;
+  const double p = SkewedMinimumJerk(u, at.skew);
+  const double pv = SkewedMinimumJerkVelocity(u, at.skew) / at.duration_s;
+  const double pa = SkewedMinimumJerkAcceleration(u, at.skew) /
+                    (at.duration_s * at.duration_s);
+  FixationalMotion out;
   for (int i = 0; i < 2; ++i) {
     const double gap = now.p[i] - was.p[i];
     const double gap_v = now.v[i] - was.v[i];
@@ -172,6 +169,39 @@ FixationalMotion FixationalMotionAt(uint64_t seed, uint64_t k,
   return out;
 }
 
+uint64_t MicroSlotCandidate(double fixation_start_s, double t) {
+  const double c = std::floor((t - fixation_start_s) / kMicrosaccadeSlotS);
+  return c < static_cast<double>(kMaxMicroSlots - 1)
+             ? static_cast<uint64_t>(c) + 1
+             : kMaxMicroSlots - 1;
+}
+
+FixationalMotion FixationalMotionAt(uint64_t seed, uint64_t k,
+                                    double fixation_start_s, double t) {
+  if (!(t > fixation_start_s)) return {};
+  uint64_t m = MicroSlotCandidate(fixation_start_s, t);
+  MicroSlot at = SlotOfImpl(seed, k, m, fixation_start_s);
+  if (t < at.start_s) {
+    --m;
+    at = SlotOfImpl(seed, k, m, fixation_start_s);
+  }
+  const MicroSlot before =
+      m > 0 ? SlotOfImpl(seed, k, m - 1, fixation_start_s) : at;
+  return FixationalMotionOf(before, at, m, t);
+}
+
+FixationalMotion FixationalMotionAt(const std::vector<MicroSlot>& slots,
+                                    uint64_t seed, uint64_t k,
+                                    double fixation_start_s, double t) {
+  if (!(t > fixation_start_s)) return {};
+  uint64_t m = MicroSlotCandidate(fixation_start_s, t);
+  if (!(m < slots.size())) {
+    return FixationalMotionAt(seed, k, fixation_start_s, t);
+  }
+  if (t < slots[m].start_s) --m;
+  return FixationalMotionOf(slots[m > 0 ? m - 1 : 0], slots[m], m, t);
+}
+
 std::vector<Microsaccade> MicrosaccadesBetween(uint64_t seed, uint64_t k,
                                                double fixation_start_s,
                                                double from_s, double to_s) {
@@ -179,7 +209,7 @@ std::vector<Microsaccade> MicrosaccadesBetween(uint64_t seed, uint64_t k,
   const double first = std::max(
       0.0, std::floor((from_s - fixation_start_s) / kMicrosaccadeSlotS));
   for (uint64_t m = static_cast<uint64_t>(first) + 1;; ++m) {
-    const Slot s = SlotOf(seed, k, m, fixation_start_s);
+    const MicroSlot s = SlotOfImpl(seed, k, m, fixation_start_s);
     if (s.start_s >= to_s) break;
     if (s.start_s < from_s) continue;
     const FixationalMotion a =

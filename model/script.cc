@@ -741,12 +741,20 @@ inline FixationalOffset FixationalOffsetAt(uint64_t seed, const ShiftPlan& s,
                                            size_t k, double tau) {
   FixationalOffset o;
   const internal::FixationalMotion m = internal::FixationalMotionAt(
-      seed, k, s.life.fixation_start_s, s.onset_s + tau);
-  const double fade = std::exp(-tau / internal::kLifeHandoverS);
+      s.life.micro_slots, seed, k, s.life.fixation_start_s, s.onset_s + tau);
   for (int c = 0; c < 2; ++c) {
-    const double v0 = s.life.handover_v[c];
-    o.p[c] = m.p[c] + v0 * tau * fade;
-    o.v[c] = m.v[c] + v0 * fade * (1.0 - tau / internal::kLifeHandoverS);
+    o.p[c] = m.p[c];
+    o.v[c] = m.v[c];
+  }
+  // The handover, dropped once it is below 1e-15 of its velocity's degree
+  // (40 time constants).
+  const double* v0 = s.life.handover_v;
+  if ((v0[0] != 0.0 || v0[1] != 0.0) && tau < 40.0 * internal::kLifeHandoverS) {
+    const double fade = std::exp(-tau / internal::kLifeHandoverS);
+    for (int c = 0; c < 2; ++c) {
+      o.p[c] += v0[c] * tau * fade;
+      o.v[c] += v0[c] * fade * (1.0 - tau / internal::kLifeHandoverS);
+    }
   }
   return o;
 }
@@ -1033,6 +1041,15 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
         set ? kEndTimeField : kFpsField);
   }
   plan.frame_count = static_cast<uint32_t>(frames);
+  if (micro) {
+    for (size_t k = 0; k < k_count; ++k) {
+      ShiftPlan& shift = plan.shifts[k];
+      const double until =
+          k + 1 < k_count ? plan.onsets_s[k + 1] : plan.end_time_s;
+      shift.life.micro_slots = internal::MicroSlotsUntil(
+          script.seed, k, shift.life.fixation_start_s, until);
+    }
+  }
 
   std::vector<BlinkShift> blink_shifts;
   if (script.blinks) {

@@ -116,6 +116,36 @@ struct FixationalMotion {
 FixationalMotion FixationalMotionAt(uint64_t seed, uint64_t k,
                                     double fixation_start_s, double t);
 
+// Slot m of a fixation (m = 0 the first drift, m >= 1 microsaccade m and the
+// drift after it): its anchor and drift velocity, and the microsaccade's
+// onset, end and duration (clip time) and skew.
+struct MicroSlot {
+  double anchor[2] = {0, 0};
+  double velocity[2] = {0, 0};
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double duration_s = 0.0;
+  double skew = 0.5;
+};
+// Slots from 2^32 - 1 on (beyond a century of fixation) hold nothing new.
+inline constexpr uint64_t kMaxMicroSlots = 4294967295ULL;
+MicroSlot MicroSlotOf(uint64_t seed, uint64_t k, uint64_t m,
+                      double fixation_start_s);
+// The slots 0, 1, ... of shift k's fixation up to the first microsaccade
+// starting at or after until_s (empty if the fixation does not start before
+// it): what frames read instead of drawing, at most until_s / 0.8 s + 2 of
+// them.
+std::vector<MicroSlot> MicroSlotsUntil(uint64_t seed, uint64_t k,
+                                       double fixation_start_s, double until_s);
+// FixationalMotionAt's bits from `slots` (MicroSlotsUntil's) where they
+// cover t, drawing otherwise.
+FixationalMotion FixationalMotionAt(const std::vector<MicroSlot>& slots,
+                                    uint64_t seed, uint64_t k,
+                                    double fixation_start_s, double t);
+// The motion at t from slot m and the one before it (both `at` for m = 0).
+FixationalMotion FixationalMotionOf(const MicroSlot& before,
+                                    const MicroSlot& at, uint64_t m, double t);
+
 // The microsaccades of a fixation (onsets and amplitudes) that start in
 // [from_s, to_s), for tests.
 struct Microsaccade {

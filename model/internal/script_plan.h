@@ -24,6 +24,7 @@
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 #include "model/internal/blinks.h"
+#include "model/internal/life.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
 
@@ -108,6 +109,9 @@ struct ShiftLifePlan {
   // The fixational velocity (yaw, pitch, deg/s) the previous shift had at
   // this onset, fading out as v tau e^(-tau / kLifeHandoverS).
   double handover_v[2] = {0.0, 0.0};
+  // The fixation's microsaccade slots up to this shift's end (the next
+  // onset or the clip's), drawn once at planning: O(fixation time / 0.8 s).
+  std::vector<internal::MicroSlot> micro_slots;
   // A corrective saccade: correction_deg (per axis) added to the desired
   // gaze along the skewed minimum jerk over `correction` (times from the
   // onset).
