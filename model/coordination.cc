@@ -14,9 +14,9 @@ namespace {
 // Samples of the demand per trial duration. Between samples the demand's
 // maximum can exceed the sampled one by at most about |acc| (dt / 2)^2 / 2,
 // below kCoordinationMarginDeg for any saccade the tables give.
-constexpr int kDemandSamples = 160;
-// Bisection steps on the duration: a relative precision of about 1e-7.
-constexpr int kBisectionSteps = 24;
+constexpr int kDemandSamples = 64;
+// Bisection steps on the duration: to 1/4096 of the last growth step.
+constexpr int kBisectionSteps = 12;
 // Growth steps in search of a feasible duration (x kGrowth each). From
 // rest the demand only falls as the saccade slows, so the first duration
 // that fits bounds the shortest.

@@ -407,14 +407,14 @@ inline void NaturalEye(const ShiftPlan& s, const NaturalPositions& pos,
 // single shift's own coordination (already in *s from rest) passes the
 // check unchanged: its bound is half the margin looser.
 void CoordinateNaturalShift(const OculomotorRange& range, ShiftPlan* s) {
-  constexpr int kSamples = 160;
+  constexpr int kSamples = 64;
   // Trial durations: d0 * kGrowth^k for k < kTrials (up to about 25 d0),
   // the first that fits refined by bisection against the one before. The
   // demand is not monotone in the duration (too slow a gaze lets the head
   // push the eye out the other side), hence the grid.
   constexpr double kGrowth = 1.05;
   constexpr int kTrials = 67;
-  constexpr int kBisectionSteps = 20;
+  constexpr int kBisectionSteps = 12;
   NaturalShiftPlan& n = s->natural;
   PartPlan& head = s->head_movement;
   const auto radius_at = [&](double tau) {
