@@ -220,7 +220,8 @@ TEST(LifeLidsTest, LidSaccadesWithTheEyes) {
     GazeScript s = Natural({{0.2, 0.0, pitch, 1.5}}, 1000.0);
     s.life.lids_follow_gaze = true;
     const ScriptPlanData plan = ScriptDataOf(s);
-    double eye_on = -1, lid_on = -1, eye_off = -1, lid_off = -1;
+    double eye_on = -1, lid_on = -1, eye_off = -1;
+    double lid_peak = 0, lid_peak_t = -1, lid_after = 0;
     for (uint32_t i = 1; i < plan.frame_count; ++i) {
       const Frame a = EvaluateScriptFrame(plan, i - 1);
       const Frame b = EvaluateScriptFrame(plan, i);
@@ -231,9 +232,14 @@ TEST(LifeLidsTest, LidSaccadesWithTheEyes) {
       if (eye_on > 0 && eye_off < 0 && b.eye_phase != EyePhase::kSaccade) {
         eye_off = b.time_s;
       }
-      if (lid_on > 0 && lid_off < 0 && vl < 1e-9 &&
-          b.eye_phase != EyePhase::kSaccade) {
-        lid_off = b.time_s;
+      if (vl > lid_peak) {
+        lid_peak = vl;
+        lid_peak_t = b.time_s;
+      }
+      // From 20 ms after the saccade's end on, the lid moves only with the
+      // eye's slow counter-rotation.
+      if (eye_off > 0 && b.time_s > eye_off + 0.02) {
+        lid_after = std::max(lid_after, vl);
       }
       if (b.eye_pitch_deg < 0) {
         ASSERT_NEAR(b.upper_lid_deg, b.eye_pitch_deg, 1e-12);
@@ -243,11 +249,13 @@ TEST(LifeLidsTest, LidSaccadesWithTheEyes) {
       }
     }
     ASSERT_GT(eye_on, 0) << pitch;
+    // The lid saccade starts within 10 ms of the eye's vertical saccade,
+    // peaks inside it and has ended with it.
     EXPECT_NEAR(lid_on, eye_on, 0.010) << pitch;
-    // The saccade's end: the lid's own motion ends where the eye's does,
-    // once the head's counter-rotation is taken away (the lid follows the
-    // eye through the VOR too).
     EXPECT_GT(eye_off, eye_on);
+    EXPECT_GE(lid_peak_t, eye_on);
+    EXPECT_LE(lid_peak_t, eye_off);
+    EXPECT_LT(lid_after, 0.25 * lid_peak) << pitch;
     ++checked;
   }
   EXPECT_EQ(checked, 6);

@@ -378,12 +378,14 @@ TEST_F(PlotRenderTest, NaturalVelocityHasOneSmoothPeakPerPartWhereDrawn) {
       plot::Velocity(natural.frames, &Frame::eye_yaw_deg);
   const auto [head_peak, head_peaks] = Peaks(head, 1.0);
   const auto [gaze_peak, gaze_peaks] = Peaks(gaze, 1.0);
-  // One peak per part: the head's minimum-jerk turn and the eye's saccade.
-  // (The gaze has a second, small rise after the saccade: 55 deg is beyond
-  // the eye's range, so the head carries the gaze the rest of the way.)
+  // One peak per part: the head's minimum-jerk turn and the eye's saccade,
+  // whose peak is the gaze's (within a frame: the head, which leads the eye
+  // in a shift the eye cannot carry alone, moves under it).
   EXPECT_EQ(head_peaks, 1);
   EXPECT_EQ(Peaks(eye, 1.0).second, 1);
-  EXPECT_EQ(Peaks(eye, 1.0).first, gaze_peak);
+  EXPECT_LE(std::abs(static_cast<int>(Peaks(eye, 1.0).first) -
+                     static_cast<int>(gaze_peak)),
+            1);
   EXPECT_GE(gaze_peaks, 1);
   // A +55 deg shift: both peaks positive, the gaze's (the saccade) first
   // and several times faster than the head's.
@@ -467,7 +469,15 @@ TEST_F(PlotRenderTest, ScriptsGetAPitchRowTargetMarksAndALidStrip) {
   for (double t = 0.905; t < 0.95 && !level; t += 0.002) {
     const int x = static_cast<int>(std::floor(pitch.XForTime(t)));
     const int y = static_cast<int>(std::floor(pitch.YForYaw(-10.0)));
-    level = Same(image->At(x, y), plot::kTargetColour);
+    // The dashed line is anti-aliased: where -10 deg falls between two
+    // pixel rows, each is a mid grey between the target colour and the
+    // background (no curve is grey; the grid is far lighter).
+    for (int dy : {0, 1, -1}) {
+      const auto c = image->At(x, y + dy);
+      level = level || Same(c, plot::kTargetColour) ||
+              (c.r == c.g && c.g == c.b && c.r >= plot::kTargetColour.r &&
+               c.r <= 160);
+    }
   }
   EXPECT_TRUE(level) << "no target level at pitch -10 after 0.9 s";
   // Each onset has a tick at the top of the yaw row.

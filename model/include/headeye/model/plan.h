@@ -44,7 +44,9 @@ struct PartPlan {
 // sign of the target like the GazePlan's parts.
 struct NaturalPlan {
   // The desired gaze G*: the main-sequence saccade that drives the eye,
-  // [t_E2, t_E2 + D) with D = 1.15 * (21 ms + 2.2 ms/deg * A), seconds,
+  // [t_E2, t_E2 + D) with D = 1.15 * (21 ms + 2.2 ms/deg * A) seconds, or
+  // longer where the eye alone cannot carry the shift (docs/model.md,
+  // "Coordination": the shortest D keeping G* - H inside the eye's band),
   // moving s*A along the skewed minimum-jerk profile: minimum jerk's two
   // halves stretched so that the fraction saccade_skew of D accelerates.
   // The shape field is unused. Where the eye can follow G* (|G* - H| within
@@ -109,7 +111,9 @@ struct GazePlan {
   //  - head_latency: [0, t_H2), amplitude 0.
   //  - head_movement: [t_H2, t_H3). PAPER: s*theta^H_2. GAZE_LOCKED and
   //    NATURAL: s*r*A with r = head_share. NATURAL moves along MinimumJerk
-  //    and does not use the shape.
+  //    and does not use the shape; where the eye alone cannot carry the
+  //    shift its head starts up to 0.1 s before the eye (head_latency ends
+  //    there too), the clip's length staying the table's.
   PartPlan eye_latency;
   PartPlan eye_saccade;
   PartPlan eye_vor;
@@ -119,8 +123,10 @@ struct GazePlan {
   // fixes the clip length in every mode.
   double eye_paper_end_s = 0.0;
 
-  // The head share r in [0, 1] of GAZE_LOCKED (model-spec section 5), also
-  // NATURAL's; computed in every mode, unused in PAPER.
+  // The head share r in [0, 1] of GAZE_LOCKED (model-spec section 5);
+  // computed in every mode, unused in PAPER. NATURAL's is 0 up to 5 degrees,
+  // rising to GAZE_LOCKED's at 10, and at least (A - 0.8 OMR) / A so that
+  // the eye ends within 0.8 OMR of the head (docs/model.md, "Coordination").
   double head_share = 0.0;
   // The eye limit of GAZE_LOCKED and NATURAL, degrees (> 0).
   double oculomotor_range_deg = 0.0;
