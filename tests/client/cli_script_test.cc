@@ -7,6 +7,7 @@
 // lids close with its large shifts.
 
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -231,6 +232,43 @@ TEST(CliScriptTest, SynthBlinksIsTheOneTargetScriptWithBlinks) {
   const std::string one_target = R"({"fps": 60, "targets": [{"yaw_deg": 60,
       "display_time_s": 2}], "mode": "SYNTHESIS_MODE_GAZE_LOCKED"})";
   ExpectCsvIsFrames(blinks.stdout_text, ModelFrames(one_target, true, 7));
+}
+
+// --life: synth through the one-target script with every life switch on,
+// and script with the file's own switches turned on; the CSV is the model's.
+TEST(CliScriptTest, LifeTurnsEverySwitchOn) {
+  const std::string life = R"({"fps": 60, "targets": [{"yaw_deg": 35,
+      "display_time_s": 3}], "mode": "SYNTHESIS_MODE_NATURAL", "life":
+      {"microsaccades": true, "lids_follow_gaze": true, "blink_eye_dip": true,
+       "corrective_saccades": true, "variability": true}})";
+  const SubprocessResult synth =
+      RunHeadeye({"synth", "--local", "--angle=35", "--display-time=3",
+                  "--fps=60", "--mode=natural", "--life", "--seed=4"});
+  ASSERT_TRUE(synth.ok()) << synth.Describe();
+  ExpectCsvIsFrames(synth.stdout_text, ModelFrames(life, false, 4));
+  const SubprocessResult plain =
+      RunHeadeye({"synth", "--local", "--angle=35", "--display-time=3",
+                  "--fps=60", "--mode=natural", "--seed=4"});
+  ASSERT_TRUE(plain.ok()) << plain.Describe();
+  EXPECT_NE(plain.stdout_text, synth.stdout_text);
+  testing::TempDir dir;
+  const std::string file = dir.File("one.json");
+  {
+    std::ofstream out(file);
+    out << R"({"fps": 60, "targets": [{"yaw_deg": 35, "display_time_s": 3}],
+      "mode": "SYNTHESIS_MODE_NATURAL"})";
+  }
+  const SubprocessResult script =
+      RunHeadeye({"script", file, "--local", "--life", "--seed=4"});
+  ASSERT_TRUE(script.ok()) << script.Describe();
+  ExpectCsvIsFrames(script.stdout_text, ModelFrames(life, false, 4));
+  // Life is NATURAL's: in GAZE_LOCKED it is refused, naming the field.
+  const SubprocessResult refused =
+      RunHeadeye({"synth", "--local", "--angle=35", "--display-time=3",
+                  "--fps=60", "--life"});
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.stderr_text.find("life"), std::string::npos)
+      << refused.Describe();
 }
 
 TEST(CliScriptTest, NpcExampleLidsCloseWithItsLargeShifts) {
