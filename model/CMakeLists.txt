@@ -16,6 +16,8 @@ add_library(headeye_model
   plan.cc
   request.cc
   script.cc
+  pursuit.cc
+  space.cc
   tables.cc
 )
 add_library(headeye::model ALIAS headeye_model)

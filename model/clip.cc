@@ -37,13 +37,16 @@ struct ClipImpl {
 namespace {
 
 // The single shift a script is, when it is one: one target at onset 0,
-// horizontal, from rest, without blinks and without an end of its own.
+// horizontal, at an angle, from rest, without blinks and without an end of
+// its own.
 std::optional<GazeRequest> AsSingleShift(const GazeScript& script) {
   if (script.targets.size() != 1 || script.blinks || script.end_time_s != 0.0 ||
       internal::AnyLife(script.life))
     return std::nullopt;
   const GazeTarget& t = script.targets[0];
   const GazePose& p = script.start;
+  // A point or a path is not an angle: it takes the script's path.
+  if (t.position.has_value() || !t.path.empty()) return std::nullopt;
   if (t.onset_s != 0.0 || t.pitch_deg != 0.0 || p.head_yaw_deg != 0.0 ||
       p.head_pitch_deg != 0.0 || p.eye_yaw_deg != 0.0 || p.eye_pitch_deg != 0.0)
     return std::nullopt;
@@ -57,6 +60,17 @@ std::optional<GazeRequest> AsSingleShift(const GazeScript& script) {
 }
 
 }  // namespace
+
+ChannelSet ScriptChannels(const GazeScript& script) {
+  ChannelSet channels{.pitch = true, .eyelid = true, .target = true};
+  for (const GazeTarget& target : script.targets) {
+    if (target.position.has_value() || !target.path.empty()) {
+      channels.eyes = channels.aim = true;
+    }
+  }
+  channels.upper_lid = script.life.lids_follow_gaze;
+  return channels;
+}
 
 GazeScript SingleShift(const GazeRequest& request) {
   GazeScript script;
@@ -72,7 +86,7 @@ Clip::Clip(std::shared_ptr<const internal::ClipImpl> impl)
 absl::StatusOr<Clip> Clip::Make(const GazeScript& script,
                                 const ModelTables& tables) {
   auto impl = std::make_shared<internal::ClipImpl>();
-  impl->channels = {.pitch = true, .eyelid = true, .target = true};
+  impl->channels = ScriptChannels(script);
   impl->fps = script.fps;
   impl->mode = script.mode;
   if (const std::optional<GazeRequest> shift = AsSingleShift(script)) {

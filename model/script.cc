@@ -23,6 +23,7 @@
 #include "model/internal/profiles.h"
 #include "model/internal/script_plan.h"
 #include "model/internal/sorted_lookup.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 namespace {
@@ -136,8 +137,23 @@ absl::Status ValidateFields(const GazeScript& script,
             std::string(SynthesisModeName(script.mode)), "); got a switch on")),
         kLifeField);
   }
-  return CheckField(kBlinkRateLimit, kBlinkRateField,
-                    script.blink_rate_per_min);
+  if (absl::Status s = CheckField(kBlinkRateLimit, kBlinkRateField,
+                                  script.blink_rate_per_min);
+      !s.ok()) {
+    return s;
+  }
+  // Targets in space (model/internal/space.h), after the rig they need.
+  if (absl::Status s = internal::ValidateRig(script.rig); !s.ok()) return s;
+  const internal::RigGeometry rig = internal::RigGeometryOf(script.rig);
+  size_t path_keys = 0;
+  for (size_t k = 0; k < k_count; ++k) {
+    if (absl::Status s =
+            internal::ValidateTargetInSpace(script, k, rig, &path_keys);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
 }
 
 // Where a part is at local time t and P(t) there (model-spec sections 4 and
@@ -269,6 +285,7 @@ struct NaturalPositions {
   double tau, p_head, p_gaze;
   double p_correction = 0.0;  // A corrective saccade's progress (life).
   int head_where;
+  bool pursuit_saccade;  // Inside a path's catch-up saccade.
 };
 inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
   const NaturalShiftPlan& n = s.natural;
@@ -292,6 +309,11 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
         GazeProgress(s.life.correction, s.life.correction_skew, tau, false);
     for (int c = 0; c < 2; ++c) out.gaze[c] += s.life.correction_deg[c] * pc.p;
     out.p_correction = pc.p;
+  }
+  out.pursuit_saccade = false;
+  if (s.pursuit != nullptr) {
+    out.pursuit_saccade =
+        internal::AddPursuitPositions(*s.pursuit, tau, out.gaze, out.head);
   }
   out.tau = tau;
   out.p_head = ph.p;
@@ -380,6 +402,16 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
   m.width_v = width_v;
   m.head_remaining_s = std::max(0.0, n.head_motion_end_s - tau);
   m.gaze_remaining_s = std::max(0.0, n.gaze_motion_end_s - tau);
+  if (s.pursuit != nullptr) {
+    const internal::PursuitOffsets p =
+        internal::PursuitAt(*s.pursuit, tau, true);
+    for (int c = 0; c < 2; ++c) {
+      m.head_v[c] += p.hv[c];
+      m.head_a[c] += p.ha[c];
+      m.gaze_v[c] += p.gv[c];
+      m.gaze_a[c] += p.ga[c];
+    }
+  }
   return m;
 }
 
@@ -660,10 +692,29 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
 }
 
 void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
-                          double tau, Frame* f) {
+                          double tau, Frame* f, double* free_eye) {
   const NaturalPositions pos = NaturalPositionsAt(s, tau);
   double eye_yaw, eye_pitch;
   NaturalEye(s, pos, range, &eye_yaw, &eye_pitch);
+  if (free_eye != nullptr) {
+    // The demand and the soft limit's widths, for each eye's own limit;
+    // free_eye[2] holds the largest correction on entry. An eye within it
+    // of the demand stays inside the band's inner edge, where the normalised
+    // radius is 1 - w0 / OMR, when the demand's radius plus the correction
+    // over the smaller semi-axis is below that.
+    const double margin = free_eye[2];
+    free_eye[0] = pos.gaze[0] - pos.head[0];
+    free_eye[1] = pos.gaze[1] - pos.head[1];
+    if (OculomotorRadius(range, free_eye[0], free_eye[1]) +
+            margin / std::min(range.yaw_deg, range.pitch_deg) <
+        1.0 - s.natural.width_full_deg / range.yaw_deg) {
+      free_eye[2] = 2.0;
+    } else {
+      free_eye[2] = 1.0;
+      free_eye[3] = s.natural.width_full_deg;
+      free_eye[4] = WidthOf(s, pos);
+    }
+  }
   f->head_yaw_deg = pos.head[0] + 0.0;
   f->eye_yaw_deg = eye_yaw + 0.0;
   f->gaze_yaw_deg = pos.head[0] + eye_yaw + 0.0;
@@ -672,6 +723,7 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
   f->gaze_pitch_deg = pos.head[1] + eye_pitch + 0.0;
   f->eye_phase = tau < s.eye_saccade.start_s ? EyePhase::kLatency
                  : tau < s.eye_saccade.end_s ? EyePhase::kSaccade
+                 : pos.pursuit_saccade       ? EyePhase::kSaccade
                  : tau < s.eye_vor.end_s     ? EyePhase::kVor
                                              : EyePhase::kFixation;
   f->head_phase = pos.head_where == 0   ? HeadPhase::kLatency
@@ -680,11 +732,16 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
 }
 
 // Shift `s` at local time tau = t - onset_s: head, eye, gaze (yaw, pitch)
-// and phases into *f. Nothing else of *f is touched.
+// and phases into *f. Nothing else of *f is touched. A non-null free_eye
+// (5 values) receives the eye before the range's limit, for point targets
+// to limit each eye after its correction: yaw, pitch, then 0 for
+// GAZE_LOCKED's clamp, or 1 and the soft limit's full and current width for
+// NATURAL's.
 void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
-                   const OculomotorRange& range, double tau, Frame* f) {
+                   const OculomotorRange& range, double tau, Frame* f,
+                   double* free_eye = nullptr) {
   if (mode == SynthesisMode::kNatural) {
-    EvaluateNaturalShift(s, range, tau, f);
+    EvaluateNaturalShift(s, range, tau, f, free_eye);
     return;
   }
   const Located head_part = Locate(s.head_movement, tau);
@@ -713,6 +770,18 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
     eye_pitch =
         s.start.eye_pitch_deg +
         (s.eye_saccade_pitch_deg * saccade.progress - head_pitch_change);
+    if (free_eye != nullptr) {
+      // As NATURAL's above, for the clamp at the ellipse.
+      const double margin = free_eye[2];
+      free_eye[0] = eye_yaw;
+      free_eye[1] = eye_pitch;
+      free_eye[2] =
+          OculomotorRadius(range, eye_yaw, eye_pitch) +
+                      margin / std::min(range.yaw_deg, range.pitch_deg) <
+                  1.0
+              ? 2.0
+              : 0.0;
+    }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
   // + 0.0 turns a -0 into 0, as frame.cc does.
@@ -772,10 +841,10 @@ GazePose PoseOf(const Frame& f) {
 // target, only for tables whose durations make the shift longer than any
 // frame count (MakeGazePlan's error).
 absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
+                                    const GazeTarget& target,
                                     const GazePose& pose, const Motion& motion,
                                     const OculomotorRange& range,
                                     const ModelTables& tables) {
-  const GazeTarget& target = script.targets[k];
   const bool last = k + 1 == script.targets.size();
   ShiftPlan s;
   s.onset_s = target.onset_s;
@@ -897,6 +966,7 @@ struct ScriptCursor {
 inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
                            Frame* f, ScriptCursor* cursor, bool lids = true) {
   f->time_s = t;
+  bool per_eye = false;  // Set by the targets in space.
   const std::ptrdiff_t k = internal::LastAtOrBefore(
       plan.onsets_s, t, cursor->shift, [](double onset) { return onset; });
   if (k < 0) {
@@ -914,7 +984,14 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
   } else {
     cursor->shift = static_cast<size_t>(k);
     const ShiftPlan& s = plan.shifts[cursor->shift];
-    EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f);
+    const bool clamp_eyes =
+        plan.space.enabled && plan.script.mode != SynthesisMode::kPaper;
+    double free_eye[5];
+    if (clamp_eyes) {
+      free_eye[2] = plan.space.shifts[cursor->shift].max_correction_deg;
+    }
+    EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
+                  clamp_eyes ? free_eye : nullptr);
     if (plan.script.life.microsaccades) {
       const FixationalOffset o = FixationalOffsetAt(
           plan.script.seed, s, static_cast<size_t>(k), t - s.onset_s);
@@ -926,12 +1003,28 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
+    // An angle path's current key (a point path's fields are ApplySpace's).
+    if (s.pursuit != nullptr && !s.pursuit->points) {
+      const internal::Direction d =
+          internal::PathDirectionAt(*s.pursuit, t - s.onset_s);
+      f->target_yaw_deg = d.yaw_deg + 0.0;
+      f->target_pitch_deg = d.pitch_deg + 0.0;
+    }
+    if (plan.space.enabled) {
+      internal::ApplySpace(plan.space, plan.space.shifts[cursor->shift],
+                           t - s.onset_s, s.eye_saccade.end_s, f,
+                           clamp_eyes ? free_eye : nullptr,
+                           &plan.oculomotor_range);
+      per_eye = true;
+    }
   }
-  // Targets at infinity: both eyes turn alike.
-  f->left_eye_yaw_deg = f->eye_yaw_deg;
-  f->right_eye_yaw_deg = f->eye_yaw_deg;
-  f->left_eye_pitch_deg = f->eye_pitch_deg;
-  f->right_eye_pitch_deg = f->eye_pitch_deg;
+  if (!per_eye) {
+    // Targets at infinity: both eyes turn alike.
+    f->left_eye_yaw_deg = f->eye_yaw_deg;
+    f->right_eye_yaw_deg = f->eye_yaw_deg;
+    f->left_eye_pitch_deg = f->eye_pitch_deg;
+    f->right_eye_pitch_deg = f->eye_pitch_deg;
+  }
   const Life& life = plan.script.life;
   if (life.lids_follow_gaze) {
     f->upper_lid_deg = internal::UpperLidOf(f->eye_pitch_deg);
@@ -942,6 +1035,60 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
       internal::ApplyBlinkDip(f->eyelid_closure, f);
     }
   }
+}
+
+// Plans path target k's pursuit (pursuit.h) on its shift *s, just planned
+// toward the path's first key from the eye midpoint `midpoint`, and makes
+// the shift last until the pursuit has settled.
+void AttachPursuit(const GazeScript& script, size_t k, const Vec3& midpoint,
+                   ShiftPlan* s) {
+  const GazeTarget& t = script.targets[k];
+  const double horizon = k + 1 < script.targets.size()
+                             ? script.targets[k + 1].onset_s - t.onset_s
+                         : script.end_time_s > 0
+                             ? script.end_time_s - t.onset_s
+                             : t.path.back().time_s + internal::kPursuitSettleS;
+  const double share[2] = {s->head_share, s->head_share_pitch};
+  s->pursuit = std::make_shared<const internal::PursuitPlan>(
+      internal::PlanPursuit(t, midpoint, share, s->eye_saccade.end_s, horizon,
+                            [&](double tau, double* g) {
+                              const NaturalPositions pos =
+                                  NaturalPositionsAt(*s, tau);
+                              g[0] = pos.gaze[0];
+                              g[1] = pos.gaze[1];
+                            }));
+  s->end_s = std::max(s->end_s, s->onset_s + s->pursuit->still_s);
+}
+
+// Plans the per-eye corrections of shift k, just planned (space.h).
+void PlanSpace(SynthesisMode mode, const OculomotorRange& range, size_t k,
+               internal::ScriptPlanData* plan) {
+  const ShiftPlan& s = plan->shifts[k];
+  const auto head_of = [&](const ShiftPlan& shift, double t) {
+    Frame f;
+    EvaluateShift(shift, mode, range, t - shift.onset_s, &f);
+    return internal::HeadPose{f.head_yaw_deg, f.head_pitch_deg};
+  };
+  internal::SpaceShiftInput in;
+  in.target = &plan->script.targets[k];
+  in.planned = {s.target.yaw_deg, s.target.pitch_deg};
+  in.onset_s = s.onset_s;
+  in.amplitude_deg = s.amplitude_deg;
+  in.saccade_start_s = s.eye_saccade.start_s;
+  in.saccade_end_s = s.eye_saccade.end_s;
+  in.head_stop_s = mode == SynthesisMode::kNatural ? s.natural.head_motion_end_s
+                                                   : s.head_movement.end_s;
+  in.conjugate = mode != SynthesisMode::kPaper;
+  in.path = s.pursuit;
+  if (s.pursuit != nullptr) {
+    in.head_stop_s = std::max(in.head_stop_s, s.pursuit->still_s);
+  }
+  const ShiftPlan* previous = k > 0 ? &plan->shifts[k - 1] : nullptr;
+  plan->space.shifts.push_back(internal::PlanSpaceShift(
+      plan->space, in, k > 0 ? &plan->space.shifts[k - 1] : nullptr,
+      previous != nullptr ? previous->onset_s : 0.0,
+      [&](double t) { return head_of(s, t); },
+      [&](double t) { return head_of(*previous, t); }));
 }
 
 }  // namespace
@@ -984,6 +1131,13 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
   // Behaviour-spec 2.3/2.4: shift k starts from the pose shift k - 1 has at
   // onset_k, evaluated once here.
   // NATURAL carries the motion too (velocities, the soft limit's width).
+  plan.space.rig = internal::RigGeometryOf(script.rig);
+  plan.space.enabled = std::any_of(
+      script.targets.begin(), script.targets.end(), [](const GazeTarget& t) {
+        return t.position.has_value() ||
+               (!t.path.empty() && t.path.front().position.has_value());
+      });
+  if (plan.space.enabled) plan.space.shifts.reserve(k_count);
   GazePose pose = script.start;
   Motion motion = RestMotion(pose);
   const bool natural = script.mode == SynthesisMode::kNatural;
@@ -1011,8 +1165,24 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
         }
       }
     }
+    // A point's shift aims at its direction from the eye midpoint at this
+    // pose (behaviour-spec 4.1).
+    // A path's, at its first key's (behaviour-spec 4.3).
+    GazeTarget target = script.targets[k];
+    const Vec3 midpoint = internal::EyeMidpointAt(
+        plan.space.rig, pose.head_yaw_deg, pose.head_pitch_deg);
+    const std::optional<Vec3> point =
+        !target.path.empty() ? target.path.front().position : target.position;
+    if (point.has_value()) {
+      const internal::Direction d = internal::DirectionFrom(midpoint, *point);
+      target.yaw_deg = d.yaw_deg;
+      target.pitch_deg = d.pitch_deg;
+    } else if (!target.path.empty()) {
+      target.yaw_deg = target.path.front().yaw_deg;
+      target.pitch_deg = target.path.front().pitch_deg;
+    }
     absl::StatusOr<ShiftPlan> shift =
-        PlanShift(script, k, pose, motion, range, tables);
+        PlanShift(script, k, target, pose, motion, range, tables);
     if (!shift.ok()) return shift.status();
     if (micro) {
       shift->life.fixation_start_s = shift->onset_s + shift->eye_saccade.end_s +
@@ -1020,7 +1190,11 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
       shift->life.handover_v[0] = handover_v[0];
       shift->life.handover_v[1] = handover_v[1];
     }
+    if (!target.path.empty()) {
+      AttachPursuit(script, k, midpoint, &*shift);
+    }
     plan.shifts.push_back(*std::move(shift));
+    if (plan.space.enabled) PlanSpace(script.mode, range, k, &plan);
     plan.onsets_s.push_back(script.targets[k].onset_s);
     implied_end = std::max(implied_end, plan.shifts.back().end_s);
   }

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -27,6 +28,8 @@
 #include "model/internal/life.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
+#include "model/internal/pursuit.h"
+#include "model/internal/space.h"
 
 namespace headeye {
 
@@ -170,6 +173,9 @@ struct ShiftPlan {
   // NATURAL only.
   NaturalShiftPlan natural;
   ShiftLifePlan life;
+  // A path target's pursuit (pursuit.h), added to the desired gaze and the
+  // head; null for a fixed target.
+  std::shared_ptr<const internal::PursuitPlan> pursuit;
 };
 
 namespace internal {
@@ -180,6 +186,8 @@ struct ScriptPlanData {
   std::vector<double> onsets_s;   // targets[k].onset_s, for the search.
   std::vector<ShiftPlan> shifts;  // One per target, in onset order.
   BlinkPlan blinks;
+  // Point targets' per-eye corrections (disabled without points).
+  internal::SpacePlan space;
   // Behaviour-spec 2.6: t_end (end_time_s, or the latest shift end when it
   // is 0), seconds, and N = ceil(t_end * fps - 1e-9) + 1 <= kMaxScriptFrames.
   double end_time_s = 0.0;
