@@ -75,7 +75,10 @@ absl::StatusOr<LiveClip> LiveClip::Make(
   internal::ScriptPlanData& plan = impl->plan;
   plan.script = std::move(base);
   plan.oculomotor_range = OculomotorRangeOf(*tables);
-  plan.blinks = MakeEmptyBlinkPlan(plan.script.blinks, plan.script.seed);
+  plan.blinks = MakeEmptyBlinkPlan(plan.script.blinks, plan.script.seed,
+                                   plan.script.blink_rate_per_min > 0
+                                       ? plan.script.blink_rate_per_min
+                                       : kDefaultBlinkRatePerMin);
   // Points may come at any time: the per-eye corrections are planned for
   // every shift (for targets at infinity they leave the eyes as they are).
   impl->rig = internal::RigGeometryOf(plan.script.rig);

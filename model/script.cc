@@ -18,6 +18,8 @@
 #include "headeye/model/numbers.h"
 #include "model/internal/blinks.h"
 #include "model/internal/check.h"
+#include "model/internal/coordination.h"
+#include "model/internal/life.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
 #include "model/internal/script_plan.h"
@@ -55,6 +57,7 @@ constexpr const FieldLimit& kScriptFpsLimit = ScriptLimit(kFpsField);
 constexpr const FieldLimit& kEndTimeLimit = ScriptLimit(kEndTimeField);
 constexpr const FieldLimit& kFramesPerChunkLimit =
     ScriptLimit(kFramesPerChunkField);
+constexpr const FieldLimit& kBlinkRateLimit = ScriptLimit(kBlinkRateField);
 
 }  // namespace
 
@@ -138,6 +141,19 @@ absl::Status ValidateFields(const GazeScript& script,
   if (absl::Status s = ValidateSynthesisMode(script.mode); !s.ok()) return s;
   if (absl::Status s =
           CheckField(kEndTimeLimit, kEndTimeField, script.end_time_s);
+      !s.ok()) {
+    return s;
+  }
+  if (script.mode != SynthesisMode::kNatural &&
+      internal::AnyLife(script.life)) {
+    return FieldStatus(
+        absl::InvalidArgumentError(absl::StrCat(
+            kLifeField, " is for mode NATURAL only (all switches off in ",
+            std::string(SynthesisModeName(script.mode)), "); got a switch on")),
+        kLifeField);
+  }
+  if (absl::Status s = CheckField(kBlinkRateLimit, kBlinkRateField,
+                                  script.blink_rate_per_min);
       !s.ok()) {
     return s;
   }
@@ -282,6 +298,7 @@ inline double WidthAt(const NaturalShiftPlan& n, double travel, double tau) {
 struct NaturalPositions {
   double head[2], gaze[2];
   double tau, p_head, p_gaze;
+  double p_correction = 0.0;  // A corrective saccade's progress (life).
   int head_where;
   bool pursuit_saccade;  // Inside a path's catch-up saccade.
 };
@@ -302,6 +319,12 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
     out.head[c] = qh + n.head_change_deg[c] * ph.p;
     out.gaze[c] = qg + n.gaze_change_deg[c] * pg.p;
   }
+  if (s.life.correcting) {
+    const Progress pc =
+        GazeProgress(s.life.correction, s.life.correction_skew, tau, false);
+    for (int c = 0; c < 2; ++c) out.gaze[c] += s.life.correction_deg[c] * pc.p;
+    out.p_correction = pc.p;
+  }
   out.pursuit_saccade = false;
   if (s.pursuit != nullptr) {
     out.pursuit_saccade =
@@ -318,8 +341,14 @@ inline NaturalPositions NaturalPositionsAt(const ShiftPlan& s, double tau) {
 }
 
 // The soft limit's half-width at those positions, in [0, w0].
-inline double WidthOf(const NaturalShiftPlan& n, const NaturalPositions& pos) {
-  return WidthAt(n, TravelLeft(n, pos.p_head, pos.p_gaze, pos.tau), pos.tau);
+inline double WidthOf(const ShiftPlan& s, const NaturalPositions& pos) {
+  const NaturalShiftPlan& n = s.natural;
+  double travel = TravelLeft(n, pos.p_head, pos.p_gaze, pos.tau);
+  if (s.life.correcting) {
+    travel += s.life.correction_norm_deg -
+              s.life.correction_norm_deg * pos.p_correction;
+  }
+  return WidthAt(n, travel, pos.tau);
 }
 
 // The motion at tau, for the next shift to continue from. Positions are
@@ -344,6 +373,14 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
     if (n.gaze_braking && tau < n.gaze_brake_s) {
       m.gaze_v[c] += n.gaze_brake[c].Velocity(tau);
       m.gaze_a[c] += n.gaze_brake[c].Acceleration(tau);
+    }
+  }
+  if (s.life.correcting) {
+    const Progress pc =
+        GazeProgress(s.life.correction, s.life.correction_skew, tau, true);
+    for (int c = 0; c < 2; ++c) {
+      m.gaze_v[c] += s.life.correction_deg[c] * pc.v;
+      m.gaze_a[c] += s.life.correction_deg[c] * pc.a;
     }
   }
   // d(width)/dtau: w = w0 R / (R + R0), dw/dR = w0 R0 / (R + R0)^2.
@@ -376,7 +413,7 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
     width_v =
         (1.0 - beta) * held_v + beta * width_v + beta_v * (travel_width - held);
   }
-  m.width = WidthOf(n, pos);
+  m.width = WidthOf(s, pos);
   m.width_v = width_v;
   m.head_remaining_s = std::max(0.0, n.head_motion_end_s - tau);
   m.gaze_remaining_s = std::max(0.0, n.gaze_motion_end_s - tau);
@@ -397,22 +434,116 @@ Motion NaturalMotionAt(const ShiftPlan& s, double tau) {
 // Inside the band's inner edge for the widest band (w0) the soft limit is
 // the identity for every width, so the width is not needed there; the
 // result is the same to the bit as computing it.
-inline void NaturalEye(const NaturalShiftPlan& n, const NaturalPositions& pos,
+inline void NaturalEye(const ShiftPlan& s, const NaturalPositions& pos,
                        const OculomotorRange& range, double* eye_yaw,
                        double* eye_pitch) {
+  const NaturalShiftPlan& n = s.natural;
   *eye_yaw = pos.gaze[0] - pos.head[0];
   *eye_pitch = pos.gaze[1] - pos.head[1];
   if (InsideSoftLimitBand(range, n.width_full_deg, *eye_yaw, *eye_pitch)) {
     return;
   }
-  SoftLimitToOculomotorRange(range, WidthOf(n, pos), eye_yaw, eye_pitch);
+  SoftLimitToOculomotorRange(range, WidthOf(s, pos), eye_yaw, eye_pitch);
+}
+
+// The coordination of a shift from wherever it starts (docs/model.md,
+// "Coordination"), as the single shift's: where the demand G* - H would
+// leave the eye's identity band (or, starting beyond it, go further out),
+// the head starts up to internal::kHeadLeadS before the eye and the desired
+// gaze's saccade is stretched, by bisection, until it stays inside. The
+// single shift's own coordination (already in *s from rest) passes the
+// check unchanged: its bound is half the margin looser.
+void CoordinateNaturalShift(const OculomotorRange& range, ShiftPlan* s) {
+  constexpr int kSamples = 64;
+  // Trial durations: d0 * kGrowth^k for k < kTrials (up to about 25 d0),
+  // the first that fits refined by bisection against the one before. The
+  // demand is not monotone in the duration (too slow a gaze lets the head
+  // push the eye out the other side), hence the grid.
+  constexpr double kGrowth = 1.05;
+  constexpr int kTrials = 67;
+  constexpr int kBisectionSteps = 12;
+  NaturalShiftPlan& n = s->natural;
+  PartPlan& head = s->head_movement;
+  const auto radius_at = [&](double tau) {
+    const NaturalPositions pos = NaturalPositionsAt(*s, tau);
+    return OculomotorRadius(range, pos.gaze[0] - pos.head[0],
+                            pos.gaze[1] - pos.head[1]);
+  };
+  const double bound =
+      std::max(1.0 - (n.width_full_deg + internal::kCoordinationMarginDeg / 2) /
+                         range.yaw_deg,
+               radius_at(0.0));
+  // After the desired gaze has stopped the demand target - H runs along a
+  // straight line to the eye's (home) end, so its largest radius is at an
+  // end: sampling up to the desired gaze's stop is enough. The largest
+  // radius, or the first one found above the bound if `stop_above`.
+  const auto worst = [&](bool stop_above) {
+    double w = 0.0;
+    for (int k = 1; k <= kSamples; ++k) {
+      w = std::max(w, radius_at(n.gaze_motion_end_s * k / kSamples));
+      if (stop_above && w > bound) break;
+    }
+    return w;
+  };
+  const auto fits = [&]() { return !(worst(true) > bound); };
+  if (fits()) return;
+  const auto set_duration = [&](double d) {
+    n.desired_gaze.duration_s = d;
+    n.desired_gaze.end_s = n.desired_gaze.start_s + d;
+    n.gaze_motion_end_s =
+        std::max(n.desired_gaze.end_s, n.gaze_braking ? n.gaze_brake_s : 0.0);
+  };
+  const auto set_onset = [&](double onset) {
+    head.start_s = onset;
+    head.end_s = head.start_s + head.duration_s;
+    n.head_motion_end_s =
+        std::max(head.end_s, n.head_braking ? n.head_brake_s : 0.0);
+  };
+  const double d0 = n.desired_gaze.duration_s;
+  const double table_onset = head.start_s;
+  const double lead_onset =
+      std::min(table_onset,
+               std::max(0.0, n.desired_gaze.start_s - internal::kHeadLeadS));
+  // The head with the eye first, then at its table onset; for each the
+  // shortest duration on the grid that fits.
+  double best_worst = kInfinity, best_onset = table_onset, best_d = d0;
+  for (const double onset : {lead_onset, table_onset}) {
+    set_onset(onset);
+    double previous = d0;
+    for (int k = 0; k < kTrials; ++k) {
+      const double d = k == 0 ? d0 : previous * kGrowth;
+      set_duration(d);
+      if (fits()) {
+        double lo = previous, hi = d;
+        for (int j = 0; k > 0 && j < kBisectionSteps; ++j) {
+          const double mid = lo + (hi - lo) / 2;
+          set_duration(mid);
+          (fits() ? hi : lo) = mid;
+        }
+        set_duration(hi);
+        return;
+      }
+      const double w = worst(false);
+      if (w < best_worst) {
+        best_worst = w;
+        best_onset = onset;
+        best_d = d;
+      }
+      previous = d;
+    }
+    if (lead_onset == table_onset) break;
+  }
+  // None fits (the pose leaves the eye no room): the least overshoot.
+  set_onset(best_onset);
+  set_duration(best_d);
 }
 
 // Plans the NATURAL part of shift *s, whose common fields and parts (from
 // the single shift `g` at its amplitude and display time) are set, from the
 // motion `prev` at its onset.
 void PlanNaturalShift(const GazePlan& g, const Motion& prev,
-                      const OculomotorRange& range, ShiftPlan* s) {
+                      const OculomotorRange& range, double aim_scale,
+                      ShiftPlan* s) {
   NaturalShiftPlan& n = s->natural;
   n.desired_gaze = g.natural.desired_gaze;
   n.saccade_skew = g.natural.saccade_skew;
@@ -434,6 +565,14 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
       n.gaze_braking ? std::clamp(prev.gaze_remaining_s, kNaturalGazeBrakeMinS,
                                   kNaturalGazeBrakeMaxS)
                      : 0.0;
+  // Behaviour-spec 2.3: the head ends at h0 + r (target - h0) per axis;
+  // NATURAL turns it further where the eye would end outside its home
+  // range (docs/model.md, "Coordination"), whatever the start pose.
+  double head_end[2];
+  for (int c = 0; c < 2; ++c) {
+    head_end[c] = prev.head[c] + share[c] * (target[c] - prev.head[c]);
+  }
+  const bool home_clamped = internal::BringEyeHome(range, target, head_end);
   for (int c = 0; c < 2; ++c) {
     if (n.head_braking) {
       const double t = n.head_brake_s;
@@ -455,15 +594,14 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
     } else {
       n.gaze_brake_end_deg[c] = prev.gaze[c];
     }
-    // Behaviour-spec 2.3: the head ends at h0 + r (target - h0) per axis.
-    const double head_end =
-        prev.head[c] + share[c] * (target[c] - prev.head[c]);
-    n.head_change_deg[c] = head_end - n.head_brake_end_deg[c];
+    n.head_change_deg[c] = head_end[c] - n.head_brake_end_deg[c];
     n.gaze_change_deg[c] = target[c] - n.gaze_brake_end_deg[c];
+    // Life: the primary saccade aims short or long of the target.
+    if (aim_scale != 1.0) n.gaze_change_deg[c] *= aim_scale;
   }
   // From rest the head's change is r * (target - h0) exactly, as the
   // single shift's s r A.
-  if (!n.head_braking) {
+  if (!n.head_braking && !home_clamped) {
     for (int c = 0; c < 2; ++c) {
       n.head_change_deg[c] = share[c] * (target[c] - prev.head[c]);
     }
@@ -474,12 +612,18 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   // off rest can exceed the tables' 90 degrees (up to 230): the same
   // duration as the single shift's when it is A, and peak velocities below
   // (15/8) / (1.15 * 2.2 ms/deg) = 741 deg/s at any amplitude.
+  // Where the single shift stretched its saccade for the head
+  // (coordination), this one is stretched in the same proportion.
   if (n.gaze_change_norm_deg != s->table_amplitude_deg) {
-    const double duration = kNaturalSaccadeDurationScale *
-                            MainSequenceDurationS(n.gaze_change_norm_deg);
+    const double stretch = g.natural.desired_gaze.duration_s /
+                           (kNaturalSaccadeDurationScale *
+                            MainSequenceDurationS(s->table_amplitude_deg));
+    const double main_sequence = kNaturalSaccadeDurationScale *
+                                 MainSequenceDurationS(n.gaze_change_norm_deg);
+    const double duration = main_sequence * stretch;
     n.desired_gaze.duration_s = duration;
     n.desired_gaze.end_s = n.desired_gaze.start_s + duration;
-    n.saccade_skew = SaccadeSkew(duration);
+    n.saccade_skew = SaccadeSkew(main_sequence);
   }
   n.head_brake_travel_deg = Norm2(n.head_brake_end_deg[0] - prev.head[0],
                                   n.head_brake_end_deg[1] - prev.head[1]);
@@ -489,6 +633,24 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
       std::max(n.desired_gaze.end_s, n.gaze_braking ? n.gaze_brake_s : 0.0);
   n.head_motion_end_s =
       std::max(s->head_movement.end_s, n.head_braking ? n.head_brake_s : 0.0);
+  CoordinateNaturalShift(range, s);
+  // Life: the corrective saccade from where the primary lands to the
+  // target, landing a draw's time after the primary's end.
+  ShiftLifePlan& life = s->life;
+  if (life.correcting) {
+    for (int c = 0; c < 2; ++c) {
+      life.correction_deg[c] =
+          target[c] - (n.gaze_brake_end_deg[c] + n.gaze_change_deg[c]);
+    }
+    life.correction_norm_deg =
+        Norm2(life.correction_deg[0], life.correction_deg[1]);
+    const double d = internal::SmallSaccadeDurationS(life.correction_norm_deg);
+    life.correction.duration_s = d;
+    life.correction.end_s = n.desired_gaze.end_s + life.correction.end_s;
+    life.correction.start_s = life.correction.end_s - d;
+    life.correction_skew = SaccadeSkew(d);
+    n.gaze_motion_end_s = std::max(n.gaze_motion_end_s, life.correction.end_s);
+  }
 
   // Near the limit at the onset the width must continue from its previous
   // value (elsewhere the eye is the demand itself under any width).
@@ -512,7 +674,7 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   // stop if never.
   const auto in_band = [&](double tau) {
     const NaturalPositions pos = NaturalPositionsAt(*s, tau);
-    return InsideSoftLimitBand(range, WidthOf(n, pos),
+    return InsideSoftLimitBand(range, WidthOf(*s, pos),
                                pos.gaze[0] - pos.head[0],
                                pos.gaze[1] - pos.head[1]);
   };
@@ -548,7 +710,7 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
                           double tau, Frame* f, double* free_eye) {
   const NaturalPositions pos = NaturalPositionsAt(s, tau);
   double eye_yaw, eye_pitch;
-  NaturalEye(s.natural, pos, range, &eye_yaw, &eye_pitch);
+  NaturalEye(s, pos, range, &eye_yaw, &eye_pitch);
   if (free_eye != nullptr) {
     // The demand and the soft limit's widths, for each eye's own limit;
     // free_eye[2] holds the largest correction on entry. An eye within it
@@ -565,7 +727,7 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
     } else {
       free_eye[2] = 1.0;
       free_eye[3] = s.natural.width_full_deg;
-      free_eye[4] = WidthOf(s.natural, pos);
+      free_eye[4] = WidthOf(s, pos);
     }
   }
   f->head_yaw_deg = pos.head[0] + 0.0;
@@ -654,6 +816,33 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
                                          : HeadPhase::kHold;
 }
 
+// The fixational offset (microsaccades, drift, and the handover of the
+// previous shift's) of shift k at local time tau, with its velocity.
+struct FixationalOffset {
+  double p[2] = {0.0, 0.0}, v[2] = {0.0, 0.0};
+};
+inline FixationalOffset FixationalOffsetAt(uint64_t seed, const ShiftPlan& s,
+                                           size_t k, double tau) {
+  FixationalOffset o;
+  const internal::FixationalMotion m = internal::FixationalMotionAt(
+      s.life.micro_slots, seed, k, s.life.fixation_start_s, s.onset_s + tau);
+  for (int c = 0; c < 2; ++c) {
+    o.p[c] = m.p[c];
+    o.v[c] = m.v[c];
+  }
+  // The handover, dropped once it is below 1e-15 of its velocity's degree
+  // (40 time constants).
+  const double* v0 = s.life.handover_v;
+  if ((v0[0] != 0.0 || v0[1] != 0.0) && tau < 40.0 * internal::kLifeHandoverS) {
+    const double fade = std::exp(-tau / internal::kLifeHandoverS);
+    for (int c = 0; c < 2; ++c) {
+      o.p[c] += v0[c] * tau * fade;
+      o.v[c] += v0[c] * fade * (1.0 - tau / internal::kLifeHandoverS);
+    }
+  }
+  return o;
+}
+
 GazePose PoseOf(const Frame& f) {
   GazePose p;
   p.head_yaw_deg = f.head_yaw_deg;
@@ -718,7 +907,7 @@ absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
         kTargetsField, "[", k, "]: the model's tables cannot plan this shift: ",
         made.status().message()));
   }
-  const GazePlan& g = *made;
+  GazePlan g = *made;
   s.model_display_time_s = g.model_display_time_s;
   s.head_share = g.head_share;
   s.head_share_pitch = kVerticalHeadShareRatio * g.head_share;
@@ -752,7 +941,30 @@ absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
       break;
   }
   if (script.mode == SynthesisMode::kNatural) {
-    PlanNaturalShift(g, motion, range, &s);
+    // Life (docs/model.md, "Life"): each draw keyed by k alone.
+    const Life& life = script.life;
+    double aim_scale = 1.0;
+    if (life.variability) {
+      // The eye's latency varies, the head's onset moving with it.
+      const double t_e2 = g.natural.desired_gaze.start_s;
+      const double delta =
+          t_e2 * internal::LatencyFactor(script.seed, k) - t_e2;
+      g.natural.desired_gaze.start_s = t_e2 + delta;
+      g.natural.desired_gaze.end_s =
+          g.natural.desired_gaze.start_s + g.natural.desired_gaze.duration_s;
+      s.head_movement.start_s = std::max(0.0, s.head_movement.start_s + delta);
+      s.head_movement.end_s =
+          s.head_movement.start_s + s.head_movement.duration_s;
+      aim_scale *= internal::AmplitudeFactor(script.seed, k);
+    }
+    if (life.corrective_saccades &&
+        s.amplitude_deg > internal::kCorrectiveMinDeg) {
+      aim_scale *= 1.0 - internal::UndershootFraction(script.seed, k);
+      s.life.correcting = true;
+      // PlanNaturalShift places it from the primary's end.
+      s.life.correction.end_s = internal::CorrectionLandingS(script.seed, k);
+    }
+    PlanNaturalShift(g, motion, range, aim_scale, &s);
   }
   return s;
 }
@@ -769,6 +981,7 @@ struct ScriptCursor {
 inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
                            Frame* f, ScriptCursor* cursor, bool lids = true) {
   f->time_s = t;
+  bool per_eye = false;  // Set by the targets in space.
   const std::ptrdiff_t k = internal::LastAtOrBefore(
       plan.onsets_s, t, cursor->shift, [](double onset) { return onset; });
   if (k < 0) {
@@ -794,6 +1007,14 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     }
     EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
                   clamp_eyes ? free_eye : nullptr);
+    if (plan.script.life.microsaccades) {
+      const FixationalOffset o = FixationalOffsetAt(
+          plan.script.seed, s, static_cast<size_t>(k), t - s.onset_s);
+      f->eye_yaw_deg += o.p[0];
+      f->eye_pitch_deg += o.p[1];
+      f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
+      f->gaze_pitch_deg = f->head_pitch_deg + f->eye_pitch_deg + 0.0;
+    }
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
     f->target_pitch_deg = s.target.pitch_deg + 0.0;
@@ -809,19 +1030,25 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
                            t - s.onset_s, s.eye_saccade.end_s, f,
                            clamp_eyes ? free_eye : nullptr,
                            &plan.oculomotor_range);
-      if (lids) {
-        f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
-      }
-      return;
+      per_eye = true;
     }
   }
-  // Targets at infinity: both eyes turn alike.
-  f->left_eye_yaw_deg = f->eye_yaw_deg;
-  f->right_eye_yaw_deg = f->eye_yaw_deg;
-  f->left_eye_pitch_deg = f->eye_pitch_deg;
-  f->right_eye_pitch_deg = f->eye_pitch_deg;
+  if (!per_eye) {
+    // Targets at infinity: both eyes turn alike.
+    f->left_eye_yaw_deg = f->eye_yaw_deg;
+    f->right_eye_yaw_deg = f->eye_yaw_deg;
+    f->left_eye_pitch_deg = f->eye_pitch_deg;
+    f->right_eye_pitch_deg = f->eye_pitch_deg;
+  }
+  const Life& life = plan.script.life;
+  if (life.lids_follow_gaze) {
+    f->upper_lid_deg = internal::UpperLidOf(f->eye_pitch_deg);
+  }
   if (lids) {
     f->eyelid_closure = EyelidClosureAt(plan.blinks, t, &cursor->blinks);
+    if (life.blink_eye_dip && f->eyelid_closure > 0.0) {
+      internal::ApplyBlinkDip(f->eyelid_closure, f);
+    }
   }
 }
 
@@ -914,6 +1141,9 @@ absl::Status AppendScriptShift(const ModelTables& tables,
   // NATURAL carries the motion too (velocities, the soft limit's width).
   GazePose pose = script.start;
   Motion motion = RestMotion(pose);
+  const bool micro =
+      script.mode == SynthesisMode::kNatural && script.life.microsaccades;
+  double handover_v[2] = {0.0, 0.0};
   if (k > 0) {
     const ShiftPlan& previous = plan->shifts[k - 1];
     const double tau = script.targets[k].onset_s - previous.onset_s;
@@ -922,6 +1152,18 @@ absl::Status AppendScriptShift(const ModelTables& tables,
     pose = PoseOf(f);
     if (script.mode == SynthesisMode::kNatural) {
       motion = NaturalMotionAt(previous, tau);
+    }
+    if (micro) {
+      // The fixational offset at this onset becomes part of the pose the
+      // next shift starts from; its velocity fades out over the shift.
+      const FixationalOffset o =
+          FixationalOffsetAt(script.seed, previous, k - 1, tau);
+      pose.eye_yaw_deg += o.p[0];
+      pose.eye_pitch_deg += o.p[1];
+      for (int c = 0; c < 2; ++c) {
+        motion.gaze[c] += o.p[c];
+        handover_v[c] = o.v[c];
+      }
     }
   }
   // A point's shift aims at its direction from the eye midpoint at this
@@ -943,6 +1185,12 @@ absl::Status AppendScriptShift(const ModelTables& tables,
   absl::StatusOr<ShiftPlan> shift = PlanShift(script, k, target, pose, motion,
                                               plan->oculomotor_range, tables);
   if (!shift.ok()) return shift.status();
+  if (micro) {
+    shift->life.fixation_start_s = shift->onset_s + shift->eye_saccade.end_s +
+                                   internal::kMicrosaccadeDelayS;
+    shift->life.handover_v[0] = handover_v[0];
+    shift->life.handover_v[1] = handover_v[1];
+  }
   if (!target.path.empty()) {
     AttachPursuit(script, k, midpoint, &*shift);
   }
@@ -985,7 +1233,10 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
                (!t.path.empty() && t.path.front().position.has_value());
       });
   if (plan.space.enabled) plan.space.shifts.reserve(k_count);
-  plan.blinks = MakeEmptyBlinkPlan(script.blinks, script.seed);
+  plan.blinks = MakeEmptyBlinkPlan(script.blinks, script.seed,
+                                   script.blink_rate_per_min > 0
+                                       ? script.blink_rate_per_min
+                                       : kDefaultBlinkRatePerMin);
   for (size_t k = 0; k < k_count; ++k) {
     if (absl::Status s = AppendScriptShift(tables, &plan); !s.ok()) return s;
   }
@@ -1010,6 +1261,17 @@ absl::StatusOr<ScriptPlanData> PlanScript(const GazeScript& script,
         set ? kEndTimeField : kFpsField);
   }
   plan.frame_count = static_cast<uint32_t>(frames);
+  // Each fixation's microsaccades are drawn once here for frames to read (a
+  // cache: a frame past them draws the same bits itself).
+  if (script.mode == SynthesisMode::kNatural && script.life.microsaccades) {
+    for (size_t k = 0; k < k_count; ++k) {
+      ShiftPlan& shift = plan.shifts[k];
+      const double until =
+          k + 1 < k_count ? plan.onsets_s[k + 1] : plan.end_time_s;
+      shift.life.micro_slots = internal::MicroSlotsUntil(
+          script.seed, k, shift.life.fixation_start_s, until);
+    }
+  }
 
   return plan;
 }
@@ -1069,9 +1331,14 @@ void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
         size_t i = before <= first ? 0 : static_cast<size_t>(before - first);
         for (; i < out.size() && out[i].time_s < blink.end_s; ++i) {
           Frame& f = out[i];
-          if (f.time_s >= blink.start_s) {
+          // A frame inside two blinks is visited twice: the dip applies
+          // once, to the frame as evaluated without it.
+          if (f.time_s >= blink.start_s && f.eyelid_closure == 0.0) {
             f.eyelid_closure =
                 EyelidClosureAt(plan.blinks, f.time_s, &cursor.blinks);
+            if (plan.script.life.blink_eye_dip && f.eyelid_closure > 0.0) {
+              internal::ApplyBlinkDip(f.eyelid_closure, &f);
+            }
           }
         }
       });

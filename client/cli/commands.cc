@@ -69,27 +69,28 @@ const std::vector<Command>& Commands() {
   static const auto* const kCommands = new std::vector<Command>{
       {"synth",
        "--angle DEG --display-time S --fps HZ [--mode M] [--blinks]\n"
-       "[--seed N] [--start-frame K] [--format F] [--out FILE]\n"
+       "[--life] [--seed N] [--start-frame K] [--format F] [--out FILE]\n"
        "[--all-channels] [--rig R] [--neck-share S] [--arkit-*-deg D]",
-       "write one gaze shift's frames (glb and vrma need --out); --blinks\n"
-       "makes it the one-target script with blinks (and the script's\n"
-       "columns)",
-       WithBackEnd(WithOutput({"--angle", "--display-time", "--fps", "--mode",
-                               "--start-frame", "--blinks", "--seed"})),
+       "write one gaze shift's frames (glb and vrma need --out); --blinks and\n"
+       "--life make it the one-target script with blinks or NATURAL's life\n"
+       "(and the script's columns)",
+       WithBackEnd(
+           WithOutput({"--angle", "--display-time", "--fps", "--mode",
+                       "--start-frame", "--blinks", "--life", "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
        }},
       {"script",
-       "FILE.json|- [--mode M] [--blinks] [--seed N] [--start-frame K]\n"
-       "[--format F] [--out FILE] [--all-channels] [--rig R]\n"
-       "[--neck-share S] [--arkit-*-deg D]",
+       "FILE.json|- [--mode M] [--blinks] [--life] [--seed N]\n"
+       "[--start-frame K] [--format F] [--out FILE] [--all-channels]\n"
+       "[--rig R] [--neck-share S] [--arkit-*-deg D]",
        "write a gaze script's frames: proto3 JSON of headeye.v1.GazeScript\n"
        "(targets with onset_s, yaw_deg, pitch_deg, display_time_s; start\n"
        "pose; fps; mode; end_time_s; blinks; seed), read strictly (no\n"
        "trailing commas, single quotes or fields given twice); see\n"
        "examples/scripts/",
-       WithBackEnd(
-           WithOutput({"--mode", "--start-frame", "--blinks", "--seed"})),
+       WithBackEnd(WithOutput(
+           {"--mode", "--start-frame", "--blinks", "--life", "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
        },
@@ -108,12 +109,13 @@ const std::vector<Command>& Commands() {
        }},
       {"plot",
        "(--angle DEG --display-time S --fps HZ [--mode M] [--compare-modes]\n"
-       "| --script FILE.json) [--velocity] --out FILE.svg|FILE.png",
+       "| --script FILE.json [--blinks] [--life] [--seed N]) [--velocity]\n"
+       "--out FILE.svg|FILE.png",
        "draw head, eye and gaze against time with the phases: one shift,\n"
        "the three modes side by side, or a script with its targets and lids",
        WithBackEnd({"--angle", "--display-time", "--fps", "--mode",
                     "--start-frame", "--compare-modes", "--script", "--blinks",
-                    "--seed", "--velocity", "--out"}),
+                    "--life", "--seed", "--velocity", "--out"}),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &PlotOptionsFrom, &RunPlot);
        }},

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
 #include "model/internal/blinks.h"
+#include "model/internal/life.h"
 #include "model/internal/pitch.h"
 #include "model/internal/profiles.h"
 #include "model/internal/pursuit.h"
@@ -103,6 +105,27 @@ inline constexpr double kNaturalGazeBrakeMaxS = 0.1;
 // the new shift's, seconds (along MinimumJerk).
 inline constexpr double kNaturalWidthBlendS = 0.05;
 
+// NATURAL's life in one shift (model/internal/life.h, docs/model.md,
+// "Life"); inert with the switches off.
+struct ShiftLifePlan {
+  // Microsaccades and drift from this clip time on (+infinity: none).
+  double fixation_start_s = std::numeric_limits<double>::infinity();
+  // The fixational velocity (yaw, pitch, deg/s) the previous shift had at
+  // this onset, fading out as v tau e^(-tau / kLifeHandoverS).
+  double handover_v[2] = {0.0, 0.0};
+  // The fixation's microsaccade slots up to this shift's end (the next
+  // onset or the clip's), drawn once at planning: O(fixation time / 0.8 s).
+  std::vector<internal::MicroSlot> micro_slots;
+  // A corrective saccade: correction_deg (per axis) added to the desired
+  // gaze along the skewed minimum jerk over `correction` (times from the
+  // onset).
+  bool correcting = false;
+  PartPlan correction;
+  double correction_skew = 0.5;
+  double correction_deg[2] = {0.0, 0.0};
+  double correction_norm_deg = 0.0;
+};
+
 // One shift of a planned script: everything frame evaluation needs, fixed
 // from the state at its onset (behaviour-spec 2.3).
 struct ShiftPlan {
@@ -150,6 +173,7 @@ struct ShiftPlan {
   double end_s = 0.0;
   // NATURAL only.
   NaturalShiftPlan natural;
+  ShiftLifePlan life;
   // A path target's pursuit (pursuit.h), added to the desired gaze and the
   // head; null for a fixed target.
   std::shared_ptr<const internal::PursuitPlan> pursuit;

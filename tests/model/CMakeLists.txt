@@ -24,6 +24,8 @@ add_executable(headeye_model_test
   live_session_test.cc
   extreme_tables_test.cc
   clip_test.cc
+  coordination_test.cc
+  life_test.cc
   points_validation_test.cc
   points_test.cc
   pursuit_test.cc

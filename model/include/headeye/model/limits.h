@@ -31,6 +31,12 @@ namespace headeye {
 
 // --- The bounds --------------------------------------------------------------
 
+// Spontaneous blinks a minute (GazeScript.blink_rate_per_min): 0 means
+// kDefaultBlinkRatePerMin, else [kMinBlinkRatePerMin, kMaxBlinkRatePerMin].
+inline constexpr double kDefaultBlinkRatePerMin = 15.0;
+inline constexpr double kMinBlinkRatePerMin = 1.0;
+inline constexpr double kMaxBlinkRatePerMin = 60.0;
+
 inline constexpr double kMaxAbsAngleDeg = 90.0;   // Yaw in [-90, 90] degrees.
 inline constexpr double kMaxDisplayTimeS = 60.0;  // Display time <= 60 s.
 inline constexpr double kMaxFps = 1000.0;         // fps in (0, 1000] Hz.
@@ -99,6 +105,8 @@ inline constexpr char kRigInterocularField[] = "rig.interocular_m";
 inline constexpr char kRigEyeMidpointXField[] = "rig.eye_midpoint.x_m";
 inline constexpr char kRigEyeMidpointYField[] = "rig.eye_midpoint.y_m";
 inline constexpr char kRigEyeMidpointZField[] = "rig.eye_midpoint.z_m";
+inline constexpr char kLifeField[] = "life";
+inline constexpr char kBlinkRateField[] = "blink_rate_per_min";
 
 // --- The tables --------------------------------------------------------------
 
@@ -316,6 +324,14 @@ inline constexpr FieldLimit kGazeScriptLimits[] = {
      .min_inclusive = true,
      .max = kMaxEyeMidpointM,
      .max_inclusive = true},
+    {.wire_name = kBlinkRateField,
+     .kind = FieldKind::kReal,
+     .unit = "blinks per minute",
+     .min = kMinBlinkRatePerMin,
+     .min_inclusive = true,
+     .max = kMaxBlinkRatePerMin,
+     .max_inclusive = true,
+     .zero_means = "15"},
     {.wire_name = kFramesPerChunkField,
      .kind = FieldKind::kInteger,
      .unit = "",
