@@ -1,7 +1,7 @@
 # headeye: head and eye animation for game characters' gaze shifts.
 #
 # Libraries a game backend links (installed as one CMake package,
-# find_package(headeye) then headeye::model, headeye::client, headeye::export,
+# find_package(headeye) then headeye::model, headeye::behaviour, headeye::client, headeye::export,
 # headeye::plot, headeye::proto), the server headeye-server and the CLI
 # headeye, which are thin users of them. Options choose the parts to build;
 # see README.md, "Developing".
@@ -86,6 +86,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(model)
+add_subdirectory(behaviour)
 add_subdirectory(proto)
 if(HEADEYE_BUILD_C_API)
   add_subdirectory(capi)

@@ -3,6 +3,7 @@
 #
 #   component    targets                     its own dependencies
 #   model        headeye::model              abseil
+#   behaviour    headeye::behaviour          model
 #   proto        headeye::proto              Protobuf, gRPC
 #   model_file   headeye::model_file         model; Protobuf, OpenSSL
 #   client       headeye::client             model, proto; gRPC
@@ -40,6 +41,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/model/include/headeye
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/model/include/headeye/model/version.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/headeye/model)
+
+headeye_install_component(behaviour headeye_behaviour)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/behaviour/include/headeye
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 
 headeye_install_component(proto headeye_proto)
 install(FILES ${PROJECT_BINARY_DIR}/proto/gen/headeye/v1/headeye.pb.h

@@ -41,6 +41,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(model)
+add_subdirectory(behaviour)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)

@@ -1,0 +1,859 @@
+// Copyright 2026 The headeye Authors.
+// SPDX-License-Identifier: Apache-2.0
+//
+// Validation of behaviour requests and their expansion into targets. The
+// numbers and their sources are in docs/model.md ("Gaze behaviours").
+
+#include "headeye/behaviour/behaviour.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/cord.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+#include "headeye/model/numbers.h"
+#include "headeye/model/request.h"
+#include "model/internal/blinks.h"
+
+namespace headeye {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / kPi;
+
+// --- Geometry ----------------------------------------------------------------
+
+Vec3 Sub(const Vec3& a, const Vec3& b) {
+  return {a.x_m - b.x_m, a.y_m - b.y_m, a.z_m - b.z_m};
+}
+Vec3 Add(const Vec3& a, const Vec3& b) {
+  return {a.x_m + b.x_m, a.y_m + b.y_m, a.z_m + b.z_m};
+}
+Vec3 Scale(const Vec3& a, double s) {
+  return {a.x_m * s, a.y_m * s, a.z_m * s};
+}
+double Norm(const Vec3& a) {
+  return std::sqrt(a.x_m * a.x_m + a.y_m * a.y_m + a.z_m * a.z_m);
+}
+Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {a.y_m * b.z_m - a.z_m * b.y_m, a.z_m * b.x_m - a.x_m * b.z_m,
+          a.x_m * b.y_m - a.y_m * b.x_m};
+}
+Vec3 Unit(const Vec3& a) { return Scale(a, 1.0 / Norm(a)); }
+
+// The direction of `p` seen from `q`, degrees, as the contract defines it.
+struct Direction {
+  double yaw_deg;
+  double pitch_deg;
+};
+Direction DirectionOf(const Vec3& p, const Vec3& q) {
+  const Vec3 d = Sub(p, q);
+  return {std::atan2(d.x_m, d.z_m) * kDegPerRad,
+          std::atan2(d.y_m, std::hypot(d.x_m, d.z_m)) * kDegPerRad};
+}
+
+Vec3 EyeMidpointOf(const GazeScript& script) {
+  return script.rig.eye_midpoint.value_or(kDefaultEyeMidpoint);
+}
+
+// --- Fields ------------------------------------------------------------------
+
+constexpr char kScriptTargetsField[] = "script.targets";
+constexpr char kScriptEndTimeField[] = "script.end_time_s";
+constexpr char kSpansField[] = "spans";
+
+absl::Status FieldError(absl::string_view path, std::string message) {
+  absl::Status status = absl::InvalidArgumentError(std::move(message));
+  status.SetPayload(kFieldPayloadUrl, absl::Cord(path));
+  return status;
+}
+
+// Rows of kBehaviourRequestLimits by their position.
+enum Row : size_t {
+  kRowScriptEndTime,
+  kRowSpans,
+  kRowSpanStart,
+  kRowSpanEnd,
+  kRowTurns,
+  kRowListeningShare,
+  kRowSpeakingShare,
+  kRowAversionChance,
+  kRowPoints,
+  kRowSalience,
+  kRowFixationMedian,
+  kRowCount,
+};
+
+}  // namespace
+
+const FieldLimit kBehaviourRequestLimits[] = {
+    {.wire_name = kScriptEndTimeField,
+     .kind = FieldKind::kReal,
+     .unit = "seconds",
+     .min = 0.0,
+     .min_inclusive = false,
+     .max = kMaxScriptEndTimeS,
+     .max_inclusive = true,
+     .note = "required for a behaviour"},
+    {.wire_name = kSpansField,
+     .kind = FieldKind::kCount,
+     .unit = "spans",
+     .min = 1,
+     .min_inclusive = true,
+     .max = static_cast<double>(kMaxSpans),
+     .max_inclusive = true},
+    {.wire_name = "spans[k].start_s",
+     .kind = FieldKind::kReal,
+     .unit = "seconds",
+     .min = 0.0,
+     .min_inclusive = true,
+     .max = kMaxScriptEndTimeS,
+     .max_inclusive = false,
+     .note = "at or after the previous span's end, before end_s"},
+    {.wire_name = "spans[k].end_s",
+     .kind = FieldKind::kReal,
+     .unit = "seconds",
+     .min = 0.0,
+     .min_inclusive = false,
+     .max = kMaxScriptEndTimeS,
+     .max_inclusive = true,
+     .note = "after start_s, at most script.end_time_s"},
+    {.wire_name = "spans[k].conversation.turns",
+     .kind = FieldKind::kCount,
+     .unit = "turns",
+     .min = 1,
+     .min_inclusive = true,
+     .max = static_cast<double>(kMaxTurns),
+     .max_inclusive = true},
+    {.wire_name = "spans[k].conversation.listening_face_share",
+     .kind = FieldKind::kReal,
+     .unit = "",
+     .min = 0.65,
+     .min_inclusive = true,
+     .max = 0.85,
+     .max_inclusive = true,
+     .zero_means = "0.75"},
+    {.wire_name = "spans[k].conversation.speaking_face_share",
+     .kind = FieldKind::kReal,
+     .unit = "",
+     .min = 0.35,
+     .min_inclusive = true,
+     .max = 0.5,
+     .max_inclusive = true,
+     .zero_means = "0.42"},
+    {.wire_name = "spans[k].conversation.turn_aversion_chance",
+     .kind = FieldKind::kReal,
+     .unit = "",
+     .min = 0.6,
+     .min_inclusive = true,
+     .max = 1.0,
+     .max_inclusive = true,
+     .zero_means = "0.85"},
+    {.wire_name = "spans[k].idle.points",
+     .kind = FieldKind::kCount,
+     .unit = "points",
+     .min = 0,
+     .min_inclusive = true,
+     .max = static_cast<double>(kMaxPointsOfInterest),
+     .max_inclusive = true},
+    {.wire_name = "spans[k].idle.points[j].salience",
+     .kind = FieldKind::kReal,
+     .unit = "",
+     .min = 0.0,
+     .min_inclusive = false,
+     .max = kUnbounded,
+     .max_inclusive = false},
+    {.wire_name = "spans[k].idle.fixation_median_s",
+     .kind = FieldKind::kReal,
+     .unit = "seconds",
+     .min = 1.0,
+     .min_inclusive = true,
+     .max = 3.0,
+     .max_inclusive = true,
+     .zero_means = "2"},
+};
+const size_t kBehaviourRequestLimitCount =
+    sizeof(kBehaviourRequestLimits) / sizeof(kBehaviourRequestLimits[0]);
+static_assert(sizeof(kBehaviourRequestLimits) / sizeof(FieldLimit) ==
+              kRowCount);
+
+namespace {
+
+const FieldLimit& LimitOf(Row row) { return kBehaviourRequestLimits[row]; }
+
+std::string SpanPath(size_t k, absl::string_view rest) {
+  return absl::StrCat("spans[", k, "]", rest);
+}
+
+bool FiniteVec(const Vec3& v) {
+  return std::isfinite(v.x_m) && std::isfinite(v.y_m) && std::isfinite(v.z_m);
+}
+
+std::string VecText(const Vec3& v) {
+  return absl::StrCat("(", FormatShortest(v.x_m), ", ", FormatShortest(v.y_m),
+                      ", ", FormatShortest(v.z_m), ")");
+}
+
+// The partner's eyes: finite, [0.3, 20] m from the eye midpoint, within
+// +-60 yaw and +-40 pitch, so that every face point and aversion stays
+// inside the targets' ranges.
+constexpr double kMinPartnerDistanceM = 0.3;
+constexpr double kMaxPartnerDistanceM = 20.0;
+constexpr double kMaxPartnerYawDeg = 60.0;
+constexpr double kMaxPartnerPitchDeg = 40.0;
+
+absl::Status CheckPartner(const Vec3& p, const Vec3& eye_midpoint,
+                          const std::string& path) {
+  const double distance = FiniteVec(p) ? Norm(Sub(p, eye_midpoint)) : NAN;
+  const Direction d = DirectionOf(p, eye_midpoint);
+  if (std::isfinite(distance) && distance >= kMinPartnerDistanceM &&
+      distance <= kMaxPartnerDistanceM &&
+      std::abs(d.yaw_deg) <= kMaxPartnerYawDeg &&
+      std::abs(d.pitch_deg) <= kMaxPartnerPitchDeg) {
+    return absl::OkStatus();
+  }
+  return FieldError(
+      path,
+      absl::StrCat(path,
+                   " must be a finite point 0.3 to 20 m from the eye midpoint "
+                   "at rest, its direction within [-60, 60] degrees of yaw "
+                   "and [-40, 40] of pitch; got ",
+                   VecText(p)));
+}
+
+absl::Status CheckPoint(const Vec3& p, const Vec3& eye_midpoint,
+                        const std::string& path) {
+  const double distance = FiniteVec(p) ? Norm(Sub(p, eye_midpoint)) : NAN;
+  const Direction d = DirectionOf(p, eye_midpoint);
+  if (std::isfinite(distance) && distance >= kMinPointDistanceM &&
+      std::abs(d.yaw_deg) <= kMaxAbsAngleDeg &&
+      std::abs(d.pitch_deg) <= kMaxAbsPitchDeg) {
+    return absl::OkStatus();
+  }
+  return FieldError(
+      path, absl::StrCat(path,
+                         " must be a finite point at least 0.15 m from the "
+                         "eye midpoint at rest, its direction within [-90, "
+                         "90] degrees of yaw and [-60, 60] of pitch; got ",
+                         VecText(p)));
+}
+
+absl::Status CheckConversation(const Conversation& c, const BehaviourSpan& span,
+                               size_t k, const Vec3& eye_midpoint) {
+  if (absl::Status s = CheckPartner(c.partner_eyes, eye_midpoint,
+                                    SpanPath(k, ".conversation.partner_eyes"));
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s =
+          CheckField(LimitOf(kRowTurns), SpanPath(k, ".conversation.turns"),
+                     static_cast<double>(c.turns.size()));
+      !s.ok()) {
+    return s;
+  }
+  for (size_t j = 0; j < c.turns.size(); ++j) {
+    const Turn& turn = c.turns[j];
+    const std::string path =
+        SpanPath(k, absl::StrCat(".conversation.turns[", j, "].start_s"));
+    if (j == 0) {
+      if (!(turn.start_s == span.start_s)) {
+        return FieldError(path,
+                          absl::StrCat(path, " must equal the span's start_s (",
+                                       FormatShortest(span.start_s),
+                                       " seconds): the first turn starts the "
+                                       "conversation; got ",
+                                       FormatShortest(turn.start_s)));
+      }
+    } else if (!(turn.start_s > c.turns[j - 1].start_s &&
+                 turn.start_s < span.end_s)) {
+      return FieldError(
+          path, absl::StrCat(path, " must be a finite number in (",
+                             FormatShortest(c.turns[j - 1].start_s), ", ",
+                             FormatShortest(span.end_s),
+                             ") seconds: after the previous turn's start, "
+                             "before the span's end; got ",
+                             FormatShortest(turn.start_s)));
+    }
+    if (turn.role != Role::kListening && turn.role != Role::kSpeaking) {
+      const std::string role_path =
+          SpanPath(k, absl::StrCat(".conversation.turns[", j, "].role"));
+      return FieldError(
+          role_path,
+          absl::StrCat(role_path, " must be LISTENING or SPEAKING; got ",
+                       static_cast<int>(turn.role)));
+    }
+  }
+  const std::pair<Row, double> tunables[] = {
+      {kRowListeningShare, c.listening_face_share},
+      {kRowSpeakingShare, c.speaking_face_share},
+      {kRowAversionChance, c.turn_aversion_chance}};
+  for (const auto& [row, value] : tunables) {
+    const std::string name(LimitOf(row).wire_name);
+    const std::string path =
+        SpanPath(k, name.substr(std::string("spans[k]").size()));
+    if (absl::Status s = CheckField(LimitOf(row), path, value); !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckIdle(const Idle& idle, size_t k, const Vec3& eye_midpoint) {
+  if (absl::Status s =
+          CheckField(LimitOf(kRowPoints), SpanPath(k, ".idle.points"),
+                     static_cast<double>(idle.points.size()));
+      !s.ok()) {
+    return s;
+  }
+  for (size_t j = 0; j < idle.points.size(); ++j) {
+    const std::string prefix = absl::StrCat(".idle.points[", j, "]");
+    if (absl::Status s =
+            CheckPoint(idle.points[j].position, eye_midpoint,
+                       SpanPath(k, absl::StrCat(prefix, ".position")));
+        !s.ok()) {
+      return s;
+    }
+    if (absl::Status s =
+            CheckField(LimitOf(kRowSalience),
+                       SpanPath(k, absl::StrCat(prefix, ".salience")),
+                       idle.points[j].salience);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return CheckField(LimitOf(kRowFixationMedian),
+                    SpanPath(k, ".idle.fixation_median_s"),
+                    idle.fixation_median_s);
+}
+
+// --- Draws -------------------------------------------------------------------
+
+// A span's stream of uniform draws: draw n (n = 1, 2, ...) is
+// UnitIntervalOf(SplitMix64Output(span_seed, n)), span_seed =
+// SplitMix64Output(seed ^ kBehaviourSalt, span index + 1). Draws are taken
+// in the order the span's plan advances in time, so a choice never depends
+// on one made later.
+constexpr uint64_t kBehaviourSalt = 0x6265686176696F72ULL;  // "behavior"
+
+class Draws {
+ public:
+  Draws(uint64_t seed, size_t span)
+      : seed_(SplitMix64Output(seed ^ kBehaviourSalt,
+                               static_cast<uint64_t>(span) + 1)) {}
+
+  double Uniform() { return UnitIntervalOf(SplitMix64Output(seed_, ++n_)); }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  // A standard normal by Box and Muller (1958), from two draws.
+  double Normal() {
+    const double u1 = Uniform();
+    const double u2 = Uniform();
+    return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * kPi * u2);
+  }
+  // Log-normal with this median and log-spread, clamped to [lo, hi].
+  double LogNormal(double median, double sigma, double lo, double hi) {
+    return std::clamp(median * std::exp(sigma * Normal()), lo, hi);
+  }
+
+ private:
+  uint64_t seed_;
+  uint64_t n_ = 0;
+};
+
+// --- Emitting targets --------------------------------------------------------
+
+class Targets {
+ public:
+  explicit Targets(std::vector<GazeTarget>* out) : out_(out) {}
+
+  // A target from `onset_s`, planned to be held for `planned_s` (its
+  // display time, which the shift's parameters read: given explicitly, so
+  // a shift never reads the next onset).
+  void Point(double onset_s, const Vec3& p, double planned_s) {
+    GazeTarget t;
+    t.onset_s = onset_s;
+    t.position = p;
+    t.display_time_s = DisplayTime(planned_s);
+    Push(std::move(t));
+  }
+  void Angle(double onset_s, double yaw_deg, double pitch_deg,
+             double planned_s) {
+    GazeTarget t;
+    t.onset_s = onset_s;
+    t.yaw_deg = yaw_deg;
+    t.pitch_deg = pitch_deg;
+    t.display_time_s = DisplayTime(planned_s);
+    Push(std::move(t));
+  }
+
+ private:
+  static double DisplayTime(double planned_s) {
+    return std::clamp(planned_s, 0.05, kMaxDisplayTimeS);
+  }
+  // Two choices at one instant: the later one is what the character does.
+  void Push(GazeTarget t) {
+    if (!out_->empty() && !(t.onset_s > out_->back().onset_s)) {
+      t.onset_s = out_->back().onset_s;
+      out_->back() = std::move(t);
+      return;
+    }
+    out_->push_back(std::move(t));
+  }
+  std::vector<GazeTarget>* out_;
+};
+
+// --- Conversation ------------------------------------------------------------
+
+// Durations, seconds, and angles, degrees (docs/model.md, "Gaze behaviours").
+constexpr double kAversionMinS = 0.6;
+constexpr double kAversionMaxS = 3.8;
+constexpr double kListeningAversionMedianS = 1.0;
+constexpr double kSpeakingAversionMedianS = 1.7;
+constexpr double kAversionSigma = 0.45;
+constexpr double kAversionMinDeg = 10.0;
+constexpr double kAversionMaxDeg = 22.0;
+constexpr double kDownwardJitterDeg = 15.0;
+constexpr double kTurnAversionDelayMinS = 0.1;
+constexpr double kTurnAversionDelayMaxS = 0.45;
+constexpr double kFaceSigma = 0.5;
+constexpr double kFaceMinS = 0.4;
+constexpr double kFaceMaxS = 20.0;
+constexpr double kScanMedianS = 0.6;
+constexpr double kScanSigma = 0.3;
+constexpr double kScanMinS = 0.3;
+constexpr double kScanMaxS = 1.2;
+// Before a turn's end the gaze is back on the face this long, seconds.
+constexpr double kLookBackS = 1.0;
+// Role time before the face episodes are steered toward the share.
+constexpr double kSteerAfterS = 10.0;
+constexpr double kSteerGain = 0.3;
+constexpr double kMaxLogSteer = 2.0794415416798357;  // ln 8.
+
+double MeanOfLogNormal(double median, double sigma) {
+  return median * std::exp(0.5 * sigma * sigma);
+}
+
+class ConversationPlanner {
+ public:
+  ConversationPlanner(const Conversation& c, const BehaviourSpan& span,
+                      const Vec3& eye_midpoint, Draws* draws, Targets* out)
+      : c_(c),
+        span_(span),
+        eye_(eye_midpoint),
+        face_(PartnerFace(c.partner_eyes, eye_midpoint)),
+        distance_(Norm(Sub(c.partner_eyes, eye_midpoint))),
+        toward_(Unit(Sub(c.partner_eyes, eye_midpoint))),
+        draws_(*draws),
+        out_(*out) {
+    const double listening = c.listening_face_share == 0.0
+                                 ? kDefaultListeningFaceShare
+                                 : c.listening_face_share;
+    const double speaking = c.speaking_face_share == 0.0
+                                ? kDefaultSpeakingFaceShare
+                                : c.speaking_face_share;
+    aversion_chance_ = c.turn_aversion_chance == 0.0
+                           ? kDefaultTurnAversionChance
+                           : c.turn_aversion_chance;
+    // A face episode's median so that face / (face + away) is the share.
+    face_median_[0] = FaceMedian(listening, kListeningAversionMedianS);
+    face_median_[1] = FaceMedian(speaking, kSpeakingAversionMedianS);
+    target_odds_[0] = listening / (1.0 - listening);
+    target_odds_[1] = speaking / (1.0 - speaking);
+  }
+
+  void Plan() {
+    for (size_t j = 0; j < c_.turns.size(); ++j) {
+      const double start = c_.turns[j].start_s;
+      const double end =
+          j + 1 < c_.turns.size() ? c_.turns[j + 1].start_s : span_.end_s;
+      PlanTurn(c_.turns[j].role == Role::kSpeaking, start, end);
+    }
+  }
+
+ private:
+  static double FaceMedian(double share, double aversion_median) {
+    const double away = MeanOfLogNormal(aversion_median, kAversionSigma);
+    const double face = share / (1.0 - share) * away;
+    return face / std::exp(0.5 * kFaceSigma * kFaceSigma);
+  }
+
+  // One turn, [start, end). Its end is known from end - kTurnNoticeS on;
+  // the gaze is back on the face by end - kLookBackS, and no aversion
+  // starts that could not last kAversionMinS before then.
+  void PlanTurn(bool speaking, double start, double end) {
+    role_ = speaking ? 1 : 0;
+    known_ = end - kTurnNoticeS;
+    back_by_ = end - kLookBackS;
+    double t = start;
+    if (speaking && draws_.Uniform() < aversion_chance_) {
+      const double at = start + draws_.Uniform(kTurnAversionDelayMinS,
+                                               kTurnAversionDelayMaxS);
+      if (at < end && CanAvert(at)) {
+        // Until the aversion starts the gaze stays where it is.
+        Account(start, at, on_face_);
+        t = Avert(speaking, at, end);
+      }
+    }
+    while (t < end) {
+      t = FaceEpisode(speaking, t, end);
+      if (t >= end || !CanAvert(t)) break;
+      t = Avert(speaking, t, end);
+    }
+    if (t < end) Scan(t, end);
+  }
+
+  // Whether an aversion may start at t: always while the turn's end is
+  // unknown; once it is known, if it can last its minimum before the look
+  // back.
+  bool CanAvert(double t) const {
+    return t < known_ || t + kAversionMinS <= back_by_;
+  }
+
+  // Looks at the face from t for one episode; returns when it ends (at the
+  // turn's end at the latest).
+  double FaceEpisode(bool speaking, double t, double end) {
+    const int role = speaking ? 1 : 0;
+    const double length = draws_.LogNormal(face_median_[role] * Steer(role),
+                                           kFaceSigma, kFaceMinS, kFaceMaxS);
+    const double until = std::min(t + length, end);
+    Scan(t, until);
+    return until;
+  }
+
+  // Fixations among the face's three points over [t, until).
+  void Scan(double t, double until) {
+    Account(t, until, true);
+    while (t < until) {
+      const double d =
+          draws_.LogNormal(kScanMedianS, kScanSigma, kScanMinS, kScanMaxS);
+      const int next = NextFacePoint();
+      out_.Point(t, face_.points[next], d);
+      face_point_ = next;
+      on_face_ = true;
+      t += d;
+    }
+  }
+
+  // The next face point: never the current one, so an episode of two
+  // fixations or more visits two points or more. Eyes draw the gaze more
+  // than the mouth does (Vertegaal et al. 2001 report the eyes as the
+  // place of attention; the mouth is scanned too).
+  int NextFacePoint() {
+    const double u = draws_.Uniform();
+    if (!on_face_) return u < 0.45 ? 0 : (u < 0.9 ? 1 : 2);
+    switch (face_point_) {
+      case 0:
+        return u < 0.6 ? 1 : 2;
+      case 1:
+        return u < 0.6 ? 0 : 2;
+      default:
+        return u < 0.5 ? 0 : 1;
+    }
+  }
+
+  // An aversion from t, sideways or down; returns when the gaze comes back:
+  // after the length drawn, or at the look back if the turn's end becomes
+  // known meanwhile (but never before kAversionMinS).
+  double Avert(bool speaking, double t, double end) {
+    const double length = draws_.LogNormal(
+        speaking ? kSpeakingAversionMedianS : kListeningAversionMedianS,
+        kAversionSigma, kAversionMinS, kAversionMaxS);
+    const double amplitude = draws_.Uniform(kAversionMinDeg, kAversionMaxDeg);
+    const double which = draws_.Uniform();
+    const double jitter = draws_.Uniform(-1.0, 1.0);
+    double back = t + length;
+    if (back > known_) {
+      back = std::min(back, std::max(back_by_, t + kAversionMinS));
+    }
+    back = std::min(back, end);
+    // Axes across the line of sight: `side` horizontal (toward +X when
+    // looking along +Z), `down` below it.
+    const Vec3 up = {0.0, 1.0, 0.0};
+    const Vec3 side = Unit(Cross(up, toward_));
+    const Vec3 down = Cross(side, toward_);
+    Vec3 across;
+    if (which < 0.35) {
+      across = side;
+    } else if (which < 0.7) {
+      across = Scale(side, -1.0);
+    } else {
+      const double phi = jitter * kDownwardJitterDeg / kDegPerRad;
+      across = Add(Scale(down, std::cos(phi)), Scale(side, std::sin(phi)));
+    }
+    const double a = amplitude / kDegPerRad;
+    const Vec3 direction =
+        Add(Scale(toward_, std::cos(a)), Scale(across, std::sin(a)));
+    // Its display time is the length drawn, not the cut one: the cut is
+    // known only later.
+    out_.Point(t, Add(eye_, Scale(direction, distance_)), length);
+    on_face_ = false;
+    Account(t, back, false);
+    return back;
+  }
+
+  // The gaze's time so far in the current role, on the face and in all.
+  void Account(double from, double to, bool face) {
+    if (!(to > from)) return;
+    total_s_[role_] += to - from;
+    if (face) face_s_[role_] += to - from;
+  }
+
+  // How much longer than the share alone says the next face episode is
+  // made: a role's turn starts and ends hold the face outside the
+  // alternation, in amounts the turns' lengths decide, so the factor is
+  // steered (integrally) by the ratio of the target odds to the odds so
+  // far, within [1/8, 8], from kSteerAfterS of the role on.
+  double Steer(int role) {
+    if (total_s_[role] >= kSteerAfterS) {
+      const double share =
+          std::clamp(face_s_[role] / total_s_[role], 0.02, 0.98);
+      const double odds = share / (1.0 - share);
+      log_steer_[role] = std::clamp(
+          log_steer_[role] + kSteerGain * std::log(target_odds_[role] / odds),
+          -kMaxLogSteer, kMaxLogSteer);
+    }
+    return std::exp(log_steer_[role]);
+  }
+
+  const Conversation& c_;
+  const BehaviourSpan& span_;
+  const Vec3 eye_;
+  const FaceTriangle face_;
+  const double distance_;
+  const Vec3 toward_;
+  Draws& draws_;
+  Targets& out_;
+  double aversion_chance_ = kDefaultTurnAversionChance;
+  double face_median_[2] = {1.0, 1.0};
+  double target_odds_[2] = {1.0, 1.0};
+  double face_s_[2] = {0.0, 0.0};
+  double log_steer_[2] = {0.0, 0.0};
+  double total_s_[2] = {0.0, 0.0};
+  int role_ = 0;
+  double known_ = 0.0;
+  double back_by_ = 0.0;
+  bool on_face_ = false;
+  int face_point_ = 0;
+};
+
+// --- Idle
+// ----------------------------------------------------------------------
+
+constexpr double kIdleSigma = 0.5;
+constexpr double kIdleMinScale = 0.25;
+constexpr double kIdleMaxScale = 4.0;
+// Looking about: spreads, degrees, and the bounds of 7.2.
+constexpr double kLookAboutYawSpreadDeg = 16.0;
+constexpr double kLookAboutPitchSpreadDeg = 7.0;
+constexpr double kLookAboutMaxYawDeg = 40.0;
+constexpr double kLookAboutMaxPitchDeg = 20.0;
+constexpr double kLookAboutMinShiftDeg = 4.0;
+constexpr int kLookAboutTries = 8;
+
+void PlanIdle(const Idle& idle, const BehaviourSpan& span, Draws& draws,
+              Targets& out) {
+  const double median = idle.fixation_median_s == 0.0 ? kDefaultIdleFixationS
+                                                      : idle.fixation_median_s;
+  const auto fixation = [&](double scale) {
+    return draws.LogNormal(median * scale, kIdleSigma,
+                           median * scale * kIdleMinScale,
+                           median * scale * kIdleMaxScale);
+  };
+  const size_t n = idle.points.size();
+  double t = span.start_s;
+  if (n == 1) {
+    out.Point(t, idle.points[0].position, median);
+    return;
+  }
+  if (n == 0) {
+    double yaw = 0.0;
+    double pitch = 0.0;
+    bool first = true;
+    while (t < span.end_s) {
+      double y = 0.0;
+      double p = 0.0;
+      for (int i = 0; i < kLookAboutTries; ++i) {
+        y = std::clamp(kLookAboutYawSpreadDeg * draws.Normal(),
+                       -kLookAboutMaxYawDeg, kLookAboutMaxYawDeg);
+        p = std::clamp(kLookAboutPitchSpreadDeg * draws.Normal(),
+                       -kLookAboutMaxPitchDeg, kLookAboutMaxPitchDeg);
+        if (first || std::hypot(y - yaw, p - pitch) >= kLookAboutMinShiftDeg) {
+          break;
+        }
+      }
+      const double d = fixation(1.0);
+      out.Angle(t, y, p, d);
+      yaw = y;
+      pitch = p;
+      first = false;
+      t += d;
+    }
+    return;
+  }
+  // Each next point is drawn by salience among the others (a shift always
+  // goes somewhere new). Such a chain visits point i a fraction
+  // s_i (1 - s_i) / Z of the fixations (s the salience shares, Z the sum
+  // of s_j (1 - s_j)), so fixations on i last Z / (1 - s_i) times the
+  // median, which makes i's share of the time s_i and keeps the mean
+  // fixation's scale 1.
+  double total = 0.0;
+  for (const PointOfInterest& p : idle.points) total += p.salience;
+  std::vector<double> share(n);
+  double z = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    share[i] = idle.points[i].salience / total;
+    z += share[i] * (1.0 - share[i]);
+  }
+  size_t current = n;  // None yet.
+  while (t < span.end_s) {
+    double mass = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (i != current) mass += share[i];
+    }
+    const double u = draws.Uniform() * mass;
+    size_t next = n;
+    double sum = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (i == current) continue;
+      sum += share[i];
+      next = i;
+      if (u < sum) break;
+    }
+    // Shares so lopsided that they round to 1 and 0 fall back to the
+    // median.
+    const double scale =
+        z > 0.0 && share[next] < 1.0 ? z / (1.0 - share[next]) : 1.0;
+    const double d = fixation(scale);
+    out.Point(t, idle.points[next].position, d);
+    current = next;
+    t += d;
+  }
+}
+
+// A model error about one of the script's own fields, named under
+// "script.".
+absl::Status UnderScript(absl::Status status) {
+  const std::string field = InvalidField(status);
+  if (field.empty()) return status;
+  absl::Status named(status.code(), absl::StrCat("script.", status.message()));
+  named.SetPayload(kFieldPayloadUrl,
+                   absl::Cord(absl::StrCat("script.", field)));
+  return named;
+}
+
+}  // namespace
+
+FaceTriangle PartnerFace(const Vec3& partner_eyes, const Vec3& eye_midpoint) {
+  const Vec3 toward = Sub(partner_eyes, eye_midpoint);
+  const Vec3 up = {0.0, 1.0, 0.0};
+  const Vec3 side = Unit(Cross(up, toward));
+  constexpr double kHalfEyesM = 0.063 / 2.0;
+  constexpr double kMouthBelowM = 0.07;
+  return {{Add(partner_eyes, Scale(side, kHalfEyesM)),
+           Add(partner_eyes, Scale(side, -kHalfEyesM)),
+           Sub(partner_eyes, Vec3{0.0, kMouthBelowM, 0.0})}};
+}
+
+absl::Status ValidateBehaviourRequest(const BehaviourRequest& request) {
+  const GazeScript& script = request.script;
+  if (!script.targets.empty()) {
+    return FieldError(
+        kScriptTargetsField,
+        absl::StrCat(kScriptTargetsField,
+                     " must be empty: a behaviour chooses the targets; got ",
+                     script.targets.size(), " targets"));
+  }
+  if (absl::Status s = CheckField(LimitOf(kRowScriptEndTime),
+                                  kScriptEndTimeField, script.end_time_s);
+      !s.ok() || script.end_time_s == 0.0) {
+    if (s.ok()) {
+      s = FieldError(kScriptEndTimeField,
+                     absl::StrCat(kScriptEndTimeField,
+                                  " must be a finite number in (0, 3600] "
+                                  "seconds (required for a behaviour); got 0"));
+    }
+    return s;
+  }
+  if (absl::Status s = CheckField(LimitOf(kRowSpans), kSpansField,
+                                  static_cast<double>(request.spans.size()));
+      !s.ok()) {
+    return s;
+  }
+  const Vec3 eye = EyeMidpointOf(script);
+  double previous_end = 0.0;
+  for (size_t k = 0; k < request.spans.size(); ++k) {
+    const BehaviourSpan& span = request.spans[k];
+    const std::string start_path = SpanPath(k, ".start_s");
+    if (!(std::isfinite(span.start_s) && span.start_s >= previous_end &&
+          span.start_s < script.end_time_s)) {
+      return FieldError(
+          start_path,
+          absl::StrCat(start_path, " must be a finite number in [",
+                       FormatShortest(previous_end), ", ",
+                       FormatShortest(script.end_time_s),
+                       ") seconds: spans are sorted, do not overlap and lie "
+                       "inside [0, script.end_time_s]; got ",
+                       FormatShortest(span.start_s)));
+    }
+    const std::string end_path = SpanPath(k, ".end_s");
+    if (!(std::isfinite(span.end_s) && span.end_s > span.start_s &&
+          span.end_s <= script.end_time_s)) {
+      return FieldError(end_path,
+                        absl::StrCat(end_path, " must be a finite number in (",
+                                     FormatShortest(span.start_s), ", ",
+                                     FormatShortest(script.end_time_s),
+                                     "] seconds: after start_s, at most "
+                                     "script.end_time_s; got ",
+                                     FormatShortest(span.end_s)));
+    }
+    previous_end = span.end_s;
+    if (const auto* c = std::get_if<Conversation>(&span.kind)) {
+      if (absl::Status s = CheckConversation(*c, span, k, eye); !s.ok()) {
+        return s;
+      }
+    } else if (const auto* idle = std::get_if<Idle>(&span.kind)) {
+      if (absl::Status s = CheckIdle(*idle, k, eye); !s.ok()) return s;
+    } else {
+      const std::string path = SpanPath(k, ".kind");
+      return FieldError(
+          path, absl::StrCat(path, " must be idle or conversation; got none"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<GazeScript> ExpandBehaviour(const BehaviourRequest& request,
+                                           const ModelTables& tables) {
+  if (absl::Status s = ValidateBehaviourRequest(request); !s.ok()) return s;
+  GazeScript script = request.script;
+  const Vec3 eye = EyeMidpointOf(script);
+  Targets out(&script.targets);
+  for (size_t k = 0; k < request.spans.size(); ++k) {
+    const BehaviourSpan& span = request.spans[k];
+    Draws draws(script.seed, k);
+    if (const auto* c = std::get_if<Conversation>(&span.kind)) {
+      ConversationPlanner(*c, span, eye, &draws, &out).Plan();
+    } else {
+      PlanIdle(std::get<Idle>(span.kind), span, draws, out);
+    }
+  }
+  if (script.targets.size() > kMaxScriptTargets) {
+    return FieldError(
+        kScriptEndTimeField,
+        absl::StrCat("the behaviour chose ", script.targets.size(),
+                     " targets, more than a script holds (", kMaxScriptTargets,
+                     "); split the clip (script.end_time_s is ",
+                     FormatShortest(script.end_time_s), " seconds)"));
+  }
+  if (absl::Status s = ValidateGazeScript(script, tables); !s.ok()) {
+    return UnderScript(std::move(s));
+  }
+  return script;
+}
+
+}  // namespace headeye
