@@ -410,7 +410,7 @@ class Targets {
 // --- Conversation ------------------------------------------------------------
 
 // Durations, seconds, and angles, degrees (docs/model.md, "Gaze behaviours").
-constexpr double kAversionMinS = 0.6;
+constexpr double kAversionMinS = 0.9;
 constexpr double kAversionMaxS = 3.8;
 constexpr double kListeningAversionMedianS = 1.0;
 constexpr double kSpeakingAversionMedianS = 1.7;

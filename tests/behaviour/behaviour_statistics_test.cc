@@ -137,10 +137,51 @@ bool ModelFixatesPoints() {
   return std::abs(f.gaze_yaw_deg - 30.0) < 3.0;
 }
 
-enum class Measure { kTargets, kFrames };
+// The frames of the script with each point target replaced by its
+// direction from the eye midpoint at rest (a target at infinity): the
+// model's timing, transit and head without the points' parallax and
+// vergence, measured from the midpoint at rest. Until the model fixates
+// points this is how the frames' statistics are checked.
+std::vector<Sample> DirectionFrameTrack(GazeScript s) {
+  const Vec3 m = s.rig.eye_midpoint.value_or(kDefaultEyeMidpoint);
+  for (GazeTarget& t : s.targets) {
+    if (!t.position) continue;
+    const Vec3 p = *t.position;
+    t.yaw_deg = std::atan2(p.x_m - m.x_m, p.z_m - m.z_m) / kRad;
+    t.pitch_deg =
+        std::atan2(p.y_m - m.y_m, std::hypot(p.x_m - m.x_m, p.z_m - m.z_m)) /
+        kRad;
+    t.position.reset();
+  }
+  std::vector<Sample> track = FrameTrack(s);
+  for (Sample& sample : track) sample.from = m;
+  return track;
+}
+
+enum class Measure { kTargets, kFrames, kDirectionFrames };
+
+const char* NameOf(Measure m) {
+  switch (m) {
+    case Measure::kTargets:
+      return "targets";
+    case Measure::kFrames:
+      return "frames";
+    case Measure::kDirectionFrames:
+      return "frames of directions";
+  }
+  return "";
+}
 
 std::vector<Sample> Track(const GazeScript& s, Measure m) {
-  return m == Measure::kTargets ? TargetTrack(s) : FrameTrack(s);
+  switch (m) {
+    case Measure::kTargets:
+      return TargetTrack(s);
+    case Measure::kFrames:
+      return FrameTrack(s);
+    case Measure::kDirectionFrames:
+      return DirectionFrameTrack(s);
+  }
+  return {};
 }
 
 // --- A long conversation ------------------------------------------------
@@ -331,8 +372,8 @@ void ExpectConversationStatistics(Measure measure) {
       "[ %s ] face share listening %.3f speaking %.3f; speaking turns > 2 s: "
       "%zu, begin averted %.3f, end on face %.3f; aversions %zu, %.2f-%.2f s "
       "median %.2f s, %.1f-%.1f deg; face episodes > 2 s %zu, scanned %.3f\n",
-      measure == Measure::kTargets ? "targets" : "frames", st.face_share[0],
-      st.face_share[1], st.long_speaking_turns,
+      NameOf(measure), st.face_share[0], st.face_share[1],
+      st.long_speaking_turns,
       double(st.begin_with_aversion) / st.long_speaking_turns,
       double(st.end_on_face) / st.long_speaking_turns, st.aversion_s.size(),
       *std::min_element(st.aversion_s.begin(), st.aversion_s.end()),
@@ -353,6 +394,10 @@ TEST(ConversationStatisticsTest, FramesMeetSection71) {
     GTEST_SKIP() << "this build's model does not fixate point targets yet";
   }
   ExpectConversationStatistics(Measure::kFrames);
+}
+
+TEST(ConversationStatisticsTest, FramesOfDirectionsMeetSection71) {
+  ExpectConversationStatistics(Measure::kDirectionFrames);
 }
 
 TEST(ConversationStatisticsTest, EyeContactFollowsItsTunables) {
@@ -442,8 +487,8 @@ void ExpectIdleWithPoints(Measure measure) {
   std::printf(
       "[ %s ] idle shares %.3f %.3f %.3f (expected 0.5 0.333 0.167); %zu "
       "fixations, median %.2f s\n",
-      measure == Measure::kTargets ? "targets" : "frames", time[0] / 600,
-      time[1] / 600, time[2] / 600, fixations.size(), Median(fixations));
+      NameOf(measure), time[0] / 600, time[1] / 600, time[2] / 600,
+      fixations.size(), Median(fixations));
 }
 
 TEST(IdleStatisticsTest, TargetsMeetSection72WithPoints) {
@@ -455,6 +500,10 @@ TEST(IdleStatisticsTest, FramesMeetSection72WithPoints) {
     GTEST_SKIP() << "this build's model does not fixate point targets yet";
   }
   ExpectIdleWithPoints(Measure::kFrames);
+}
+
+TEST(IdleStatisticsTest, FramesOfDirectionsMeetSection72WithPoints) {
+  ExpectIdleWithPoints(Measure::kDirectionFrames);
 }
 
 TEST(IdleStatisticsTest, SharesFollowSalienceForOtherPointSets) {
@@ -514,8 +563,8 @@ void ExpectLookingAbout(Measure measure) {
   std::printf(
       "[ %s ] looking about: median |yaw| %.1f, |pitch| %.1f deg; central "
       "%zu vs outer %zu samples; fixation median %.2f s\n",
-      measure == Measure::kTargets ? "targets" : "frames", Median(yaws),
-      Median(pitches), central, outer, Median(fixations));
+      NameOf(measure), Median(yaws), Median(pitches), central, outer,
+      Median(fixations));
 }
 
 TEST(IdleStatisticsTest, LookingAboutTargets) {
