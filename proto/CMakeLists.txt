@@ -103,6 +103,12 @@ target_include_directories(headeye_wire PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_link_libraries(headeye_wire PUBLIC headeye::proto headeye::model
   absl::status absl::statusor absl::strings)
 
+# Behaviour requests on the wire, for the server and the CLI (not installed:
+# only executables link it).
+add_library(headeye_behaviour_wire behaviour_wire.cc)
+target_include_directories(headeye_behaviour_wire PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(headeye_behaviour_wire PUBLIC headeye_wire headeye::behaviour)
+
 # Model files (headeye.v1.ModelFile as proto3 JSON): messages only, no gRPC,
 # so the CLI's local mode and offline tools need not link the service stubs.
 # The SHA-256 of files and recordings comes from OpenSSL's libcrypto.

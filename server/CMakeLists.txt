@@ -20,7 +20,7 @@ target_include_directories(headeye_server SYSTEM PRIVATE ${CIVETWEB_INCLUDE_DIR}
 target_compile_definitions(headeye_server PRIVATE
   HEADEYE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(headeye_server
-  PUBLIC headeye::wire headeye::model headeye::model_file headeye_common gRPC::grpc++ spdlog::spdlog
+  PUBLIC headeye::wire headeye_behaviour_wire headeye::model headeye::model_file headeye_common gRPC::grpc++ spdlog::spdlog
          absl::status absl::statusor absl::strings absl::time
   PRIVATE headeye_health_proto gRPC::grpc++_reflection ${CIVETWEB_LIBRARY})
 

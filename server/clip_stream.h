@@ -78,6 +78,13 @@ struct FrameChunks {
   }
 };
 
+// SynthesizeBehaviour's messages: SynthesizeScript's chunks, counted as
+// their own method.
+struct BehaviourChunks : FrameChunks {
+  static constexpr Method kMethod = Method::kSynthesizeBehaviour;
+  static constexpr char kName[] = "SynthesizeBehaviour";
+};
+
 template <typename Encoding>
 class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  public:

@@ -84,6 +84,10 @@ absl::string_view MethodName(Method method) {
       return "Synthesize";
     case Method::kPlan:
       return "Plan";
+    case Method::kExpandBehaviour:
+      return "ExpandBehaviour";
+    case Method::kSynthesizeBehaviour:
+      return "SynthesizeBehaviour";
     case Method::kSynthesizeScript:
       break;
   }
@@ -92,7 +96,7 @@ absl::string_view MethodName(Method method) {
 
 void Metrics::CallStarted(Method method) {
   in_flight_[static_cast<int>(method)].fetch_add(1, std::memory_order_relaxed);
-  if (method != Method::kPlan) {
+  if (IsStream(method)) {
     streams_in_flight_.fetch_add(1, std::memory_order_relaxed);
   }
 }
@@ -112,7 +116,7 @@ void Metrics::RenderHistogram(const std::string& name,
                               const std::array<Histogram, kMethodCount>& all,
                               bool streams_only, std::string* out) {
   for (int m = 0; m < kMethodCount; ++m) {
-    if (streams_only && static_cast<Method>(m) == Method::kPlan) continue;
+    if (streams_only && !IsStream(static_cast<Method>(m))) continue;
     const Histogram& h = all[m];
     const std::string method(MethodName(static_cast<Method>(m)));
     uint64_t cumulative = 0;
@@ -138,7 +142,7 @@ void Metrics::CallEnded(Method method, absl::StatusCode code, double seconds) {
   }
   Observe(latency_[m], seconds);
   in_flight_[m].fetch_sub(1, std::memory_order_relaxed);
-  if (method != Method::kPlan) {
+  if (IsStream(method)) {
     streams_in_flight_.fetch_sub(1, std::memory_order_relaxed);
   }
 }

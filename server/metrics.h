@@ -56,8 +56,18 @@ struct mg_connection;
 
 namespace headeye::server {
 
-enum class Method { kSynthesize = 0, kPlan = 1, kSynthesizeScript = 2 };
-inline constexpr int kMethodCount = 3;
+enum class Method {
+  kSynthesize = 0,
+  kPlan = 1,
+  kSynthesizeScript = 2,
+  kExpandBehaviour = 3,
+  kSynthesizeBehaviour = 4,
+};
+inline constexpr int kMethodCount = 5;
+// Whether `method` streams frames (Plan and ExpandBehaviour are unary).
+inline constexpr bool IsStream(Method method) {
+  return method != Method::kPlan && method != Method::kExpandBehaviour;
+}
 absl::string_view MethodName(Method method);
 
 class Metrics {

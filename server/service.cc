@@ -20,6 +20,7 @@
 #include "headeye/model/numbers.h"
 #include "headeye/model/plan.h"
 #include "headeye/model/script.h"
+#include "proto/behaviour_wire.h"
 #include "proto/wire.h"
 #include "server/clip_stream.h"
 #include "spdlog/spdlog.h"
@@ -60,6 +61,26 @@ std::string DescribeScript(const v1::GazeScript& script) {
       " blinks=", script.blinks() ? "true" : "false", " seed=", script.seed(),
       " model=\"", script.model(), "\" start_frame=", script.start_frame(),
       " frames_per_chunk=", script.frames_per_chunk());
+}
+
+// A behaviour request as logged: its script's shape and its spans' count.
+std::string DescribeBehaviour(const v1::BehaviourRequest& request) {
+  return absl::StrCat("spans=", request.spans_size(), " ",
+                      DescribeScript(request.script()));
+}
+
+// A status about one of a script's own fields (frames_per_chunk,
+// start_frame) named as a behaviour request's: under "script.".
+absl::Status UnderScript(absl::Status status) {
+  const std::string field = InvalidField(status);
+  if (field.empty() || absl::StartsWith(field, "script.")) return status;
+  const std::string message(status.message());
+  absl::Status named(status.code(), absl::StartsWith(message, field)
+                                        ? absl::StrCat("script.", message)
+                                        : message);
+  named.SetPayload(kFieldPayloadUrl,
+                   absl::Cord(absl::StrCat("script.", field)));
+  return named;
 }
 
 // Parses the raw request into `message`; INVALID_ARGUMENT naming the body
@@ -426,23 +447,10 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* HeadEyeServiceImpl::Synthesize(
   return stream;
 }
 
-grpc::ServerWriteReactor<grpc::ByteBuffer>*
-HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
-                                     const grpc::ByteBuffer* raw) {
-  auto* stream = new ClipStream<FrameChunks>(this, context);
-  v1::GazeScript request;
-  if (absl::Status parsed = ParseBody(*raw, kMalformedScriptMessage, &request);
-      !parsed.ok()) {
-    stream->Fail(parsed);
-    return stream;
-  }
-  stream->set_description(DescribeScript(request));
-  const std::string client = ClientOf(*context, options_.client_metadata_key);
-  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
-    stream->Fail(admitted);
-    return stream;
-  }
-  stream->set_admitted(client);
+template <typename Encoding>
+void HeadEyeServiceImpl::StreamScript(ClipStream<Encoding>* stream,
+                                      const v1::GazeScript& request) {
+  const bool behaviour = Encoding::kMethod == Method::kSynthesizeBehaviour;
   // The script's fields, then frames_per_chunk, start_frame and the frame
   // cap: the order the contract's error table is checked in.
   absl::StatusOr<Clip> clip = ScriptClip(request);
@@ -461,14 +469,136 @@ HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
     status.SetPayload(kFieldPayloadUrl, absl::Cord(kFrameCapLimit));
   }
   if (!status.ok()) {
-    stream->Fail(status);
-    return stream;
+    stream->Fail(behaviour ? UnderScript(status) : status);
+    return;
   }
   const uint32_t frames_per_chunk = request.frames_per_chunk() == 0
                                         ? kDefaultFramesPerChunk
                                         : request.frames_per_chunk();
   stream->Begin(*std::move(clip), request.start_frame(), frames_per_chunk);
+}
+
+grpc::ServerWriteReactor<grpc::ByteBuffer>*
+HeadEyeServiceImpl::SynthesizeScript(grpc::CallbackServerContext* context,
+                                     const grpc::ByteBuffer* raw) {
+  auto* stream = new ClipStream<FrameChunks>(this, context);
+  v1::GazeScript request;
+  if (absl::Status parsed = ParseBody(*raw, kMalformedScriptMessage, &request);
+      !parsed.ok()) {
+    stream->Fail(parsed);
+    return stream;
+  }
+  stream->set_description(DescribeScript(request));
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
+    return stream;
+  }
+  stream->set_admitted(client);
+  StreamScript(stream, request);
   return stream;
+}
+
+absl::StatusOr<v1::GazeScript> HeadEyeServiceImpl::BehaviourScript(
+    const v1::BehaviourRequest& request) const {
+  const v1::GazeScript& asked = request.script();
+  absl::StatusOr<const ModelTables*> tables = models_->Find(asked.model());
+  if (!tables.ok()) return UnderScript(tables.status());
+  absl::StatusOr<GazeScript> script =
+      wire::ExpandBehaviourRequest(request, **tables);
+  if (!script.ok()) return script.status();
+  return wire::ScriptToProto(*script, asked.start_frame(),
+                             asked.frames_per_chunk(), asked.model());
+}
+
+grpc::ServerWriteReactor<grpc::ByteBuffer>*
+HeadEyeServiceImpl::SynthesizeBehaviour(grpc::CallbackServerContext* context,
+                                        const grpc::ByteBuffer* raw) {
+  auto* stream = new ClipStream<BehaviourChunks>(this, context);
+  v1::BehaviourRequest request;
+  if (absl::Status parsed =
+          ParseBody(*raw, kMalformedBehaviourMessage, &request);
+      !parsed.ok()) {
+    stream->Fail(parsed);
+    return stream;
+  }
+  stream->set_description(DescribeBehaviour(request));
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
+  if (absl::Status admitted = AdmitCall(client, context); !admitted.ok()) {
+    stream->Fail(admitted);
+    return stream;
+  }
+  stream->set_admitted(client);
+  absl::StatusOr<v1::GazeScript> script = BehaviourScript(request);
+  if (!script.ok()) {
+    stream->Fail(script.status());
+    return stream;
+  }
+  StreamScript(stream, *script);
+  return stream;
+}
+
+grpc::ServerUnaryReactor* HeadEyeServiceImpl::ExpandBehaviour(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw,
+    grpc::ByteBuffer* response) {
+  const uint64_t id = next_call_id_.fetch_add(1, std::memory_order_relaxed);
+  const absl::Time start = absl::Now();
+  metrics_.CallStarted(Method::kExpandBehaviour);
+  ConnectionFirstSeen(context->peer());
+  v1::BehaviourRequest request;
+  const absl::Status parsed =
+      ParseBody(*raw, kMalformedBehaviourMessage, &request);
+  const std::string description =
+      parsed.ok() ? DescribeBehaviour(request) : "unparsed";
+  const std::string client = ClientOf(*context, options_.client_metadata_key);
+  const absl::Status admission =
+      parsed.ok() ? AdmitCall(client, context) : parsed;
+  const bool admitted = parsed.ok() && admission.ok();
+  const absl::StatusOr<v1::GazeScript> script =
+      admitted ? BehaviourScript(request)
+               : absl::StatusOr<v1::GazeScript>(admission);
+  const absl::Status status = script.status();
+  const std::string code(absl::StatusCodeToString(status.code()));
+  if (script.ok()) {
+    bool own_buffer = false;
+    grpc::SerializationTraits<v1::GazeScript>::Serialize(*script, response,
+                                                         &own_buffer);
+    metrics_.ResponseSent(response->Length());
+    Log(spdlog::level::debug,
+        absl::StrCat("ExpandBehaviour #", id, " from ", context->peer(), " (",
+                     description, "): OK, ", script->targets_size(),
+                     " targets in ",
+                     absl::StrFormat("%.3f", SecondsSince(start) * 1e3), " ms"),
+        {{"event", "call"},
+         {"method", "ExpandBehaviour"},
+         {"id", id},
+         {"peer", context->peer()},
+         {"request", description},
+         {"code", code},
+         {"targets", script->targets_size()},
+         {"ms", SecondsSince(start) * 1e3}});
+  } else {
+    CountRefusal(status);
+    LogFailedCall(
+        absl::StrCat("ExpandBehaviour #", id, " from ", context->peer(), " (",
+                     description, ") failed: ", code, ": ", status.message()),
+        {{"event", "call"},
+         {"method", "ExpandBehaviour"},
+         {"id", id},
+         {"peer", context->peer()},
+         {"request", description},
+         {"code", code},
+         {"error", status.message()},
+         {"ended_by", "server"},
+         {"ms", SecondsSince(start) * 1e3}});
+    AttachField(context, status);
+  }
+  if (admitted) ReleaseCall(client);
+  metrics_.CallEnded(Method::kExpandBehaviour, status.code(),
+                     SecondsSince(start));
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(wire::ToGrpcStatus(status));
+  return reactor;
 }
 
 grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(

@@ -68,6 +68,9 @@ struct ServiceOptions {
   absl::Duration max_connection_age_grace = kDefaultMaxConnectionAgeGrace;
 };
 
+template <typename Encoding>
+class ClipStream;
+
 // The share of max_calls_total a client may hold when max_calls_per_client
 // is 0: a quarter, so at least three others find room beside it.
 inline constexpr int kDefaultCallShareDivisor = 4;
@@ -106,11 +109,18 @@ inline constexpr char kMalformedScriptMessage[] =
 // per chunk and fall past 1024, and a chunk of 256 is about 23 KB.
 inline constexpr uint32_t kDefaultFramesPerChunk = 256;
 
+// The message a behaviour request body that does not parse gets.
+inline constexpr char kMalformedBehaviourMessage[] =
+    "request body is not a valid headeye.v1.BehaviourRequest";
+
 using HeadEyeRawService = v1::HeadEyeService::WithRawCallbackMethod_Synthesize<
     v1::HeadEyeService::WithRawCallbackMethod_Plan<
         v1::HeadEyeService::WithRawCallbackMethod_SynthesizeScript<
             v1::HeadEyeService::WithCallbackMethod_ListModels<
-                v1::HeadEyeService::Service>>>>;
+                v1::HeadEyeService::WithRawCallbackMethod_ExpandBehaviour<
+                    v1::HeadEyeService::
+                        WithRawCallbackMethod_SynthesizeBehaviour<
+                            v1::HeadEyeService::Service>>>>>>;
 
 class HeadEyeServiceImpl final : public HeadEyeRawService {
  public:
@@ -139,6 +149,19 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   // (by index) only when the previous write has completed, so memory is one
   // chunk whatever the clip's length.
   grpc::ServerWriteReactor<grpc::ByteBuffer>* SynthesizeScript(
+      grpc::CallbackServerContext* context,
+      const grpc::ByteBuffer* request) override;
+
+  // The script a behaviour request amounts to (the behaviour library's
+  // ExpandBehaviour against the tables of the model the script names),
+  // counted and logged like Plan.
+  grpc::ServerUnaryReactor* ExpandBehaviour(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
+      grpc::ByteBuffer* response) override;
+
+  // SynthesizeScript of ExpandBehaviour(request): the same clip, checks
+  // and chunks, through the same stream.
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* SynthesizeBehaviour(
       grpc::CallbackServerContext* context,
       const grpc::ByteBuffer* request) override;
 
@@ -182,6 +205,14 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   // wire's words.
   absl::StatusOr<Clip> ShiftClip(const v1::GazeRequest& request) const;
   absl::StatusOr<Clip> ScriptClip(const v1::GazeScript& script) const;
+  // The script of a behaviour request, on the wire (start_frame, model and
+  // frames_per_chunk as the request's script has them).
+  absl::StatusOr<v1::GazeScript> BehaviourScript(
+      const v1::BehaviourRequest& request) const;
+  // SynthesizeScript's checks after the parse and admission, then Begin.
+  template <typename Encoding>
+  void StreamScript(ClipStream<Encoding>* stream,
+                    const v1::GazeScript& request);
 
   // Counts a call of `client` in: OK, or RESOURCE_EXHAUSTED (and not
   // counted) past max_calls_total or the client's share, with the retry

@@ -36,3 +36,9 @@ foreach(suite logs server quota)
     SOURCES hostile_${suite}_test.cc
     LIBS headeye_server headeye::wire headeye_health_proto)
 endforeach()
+# ExpandBehaviour and SynthesizeBehaviour on the real binary: the error
+# table over the wire, the library's script, and SynthesizeBehaviour equal
+# to SynthesizeScript of the expansion chunk for chunk.
+headeye_test(headeye_behaviour_service_test LABEL server
+  SOURCES behaviour_service_test.cc
+  LIBS headeye_behaviour_wire headeye_health_proto)
