@@ -759,6 +759,23 @@ FaceTriangle PartnerFace(const Vec3& partner_eyes, const Vec3& eye_midpoint) {
            Sub(partner_eyes, Vec3{0.0, kMouthBelowM, 0.0})}};
 }
 
+double GazeAngleToDeg(const Frame& f, const Vec3& point,
+                      const Vec3& eye_midpoint) {
+  const double yaw = f.head_yaw_deg / kDegPerRad;
+  const double pitch = -f.head_pitch_deg / kDegPerRad;
+  const Vec3& m = eye_midpoint;
+  const double y1 = std::cos(pitch) * m.y_m - std::sin(pitch) * m.z_m;
+  const double z1 = std::sin(pitch) * m.y_m + std::cos(pitch) * m.z_m;
+  const Vec3 from = {std::cos(yaw) * m.x_m + std::sin(yaw) * z1, y1,
+                     -std::sin(yaw) * m.x_m + std::cos(yaw) * z1};
+  const Vec3 to = Unit(Sub(point, from));
+  const double gy = f.gaze_yaw_deg / kDegPerRad;
+  const double gp = f.gaze_pitch_deg / kDegPerRad;
+  const double c = std::sin(gy) * std::cos(gp) * to.x_m +
+                   std::sin(gp) * to.y_m + std::cos(gy) * std::cos(gp) * to.z_m;
+  return std::acos(std::clamp(c, -1.0, 1.0)) * kDegPerRad;
+}
+
 absl::Status ValidateBehaviourRequest(const BehaviourRequest& request) {
   const GazeScript& script = request.script;
   if (!script.targets.empty()) {

@@ -24,6 +24,7 @@ if(HEADEYE_BUILD_CLI)
     cli/cli.cc
     cli/clip.cc
     cli/commands.cc
+    cli/commands/behave_command.cc
     cli/commands/health_command.cc
     cli/commands/models_command.cc
     cli/commands/plan_command.cc
@@ -33,7 +34,7 @@ if(HEADEYE_BUILD_CLI)
   )
   target_include_directories(headeye_cli PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(headeye_cli PUBLIC headeye::client headeye::export
-    headeye_wire headeye::strict_json headeye::model_file headeye_common
+    headeye_wire headeye_behaviour_wire headeye::strict_json headeye::model_file headeye_common
     absl::statusor
     absl::strings absl::time)
   if(HEADEYE_BUILD_PLOT)

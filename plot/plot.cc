@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "headeye/model/numbers.h"
+#include "plot/behaviour_marks.h"
 
 namespace headeye::plot {
 namespace {
@@ -400,6 +401,7 @@ void DrawPanel(cairo_t* cr, const PlotLayout& layout, size_t column,
     DrawAxes(cr, row, rows[r].label, !velocity && r + 1 == rows.size());
     ClipTo(cr, row);
     DrawIntervals(cr, row, eye_bands, row.top_px, row.height_px, false);
+    internal::DrawBehaviourMarks(cr, row, curves.description, r == 0);
     DrawTargets(cr, row, curves, rows[r].pitch_row, pitch);
     if (rows[r].pitch_row) {
       DrawPolyline(cr, row, curves.frames,

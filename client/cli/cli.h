@@ -74,8 +74,8 @@ int ReportError(const absl::Status& status, std::ostream& err);
 absl::Status WithTlsHint(const absl::Status& status, bool tls);
 
 struct CliOptions {
-  // "synth", "script", "plan", "plot", "health", "models", "calibrate" or
-  // "simulate-recordings".
+  // "synth", "script", "behave", "plan", "plot", "health", "models",
+  // "calibrate" or "simulate-recordings".
   std::string command;
   RequestFlags request;
   bool local = false;  // --local: the model in-process, no server.
@@ -90,6 +90,10 @@ struct CliOptions {
   // `script FILE` / `plot --script FILE`: the gaze script's path, "-" for
   // standard input; empty for the single-shift commands.
   std::string script_path;
+  // behave --expand: write the expanded script instead of frames; behave
+  // --plot: draw the frames with the behaviour's marks to --out.
+  bool expand = false;
+  bool plot = false;
   // --blinks / --seed when given (they override the script's own blinks
   // and seed; on synth, --blinks turns the shift into a one-target script
   // with blinks).

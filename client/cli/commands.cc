@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/cli/commands/behave_command.h"
 #include "client/cli/commands/health_command.h"
 #include "client/cli/commands/models_command.h"
 #include "client/cli/commands/plan_command.h"
@@ -78,6 +79,21 @@ const std::vector<Command>& Commands() {
                     "--out"}),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &ScriptOptionsFrom, &RunScript);
+       },
+       1},
+      {"behave",
+       "FILE.json|- [--expand | --plot] [--mode M] [--blinks] [--seed N]\n"
+       "[--start-frame K] [--format F] [--out FILE]",
+       "choose where a character looks: proto3 JSON of\n"
+       "headeye.v1.BehaviourRequest (a script without targets, spans of\n"
+       "conversation or idle looking), read strictly; writes the frames,\n"
+       "the chosen script (--expand) or a plot with the turns and the time\n"
+       "on the partner's face (--plot, --out FILE.svg|png); see\n"
+       "examples/behaviours/",
+       WithBackEnd({"--expand", "--plot", "--mode", "--start-frame", "--blinks",
+                    "--seed", "--format", "--out"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &BehaveOptionsFrom, &RunBehave);
        },
        1},
       {"plan", "--angle DEG --display-time S --fps HZ [--mode M]",

@@ -65,6 +65,13 @@ ABSL_FLAG(std::string, out, "",
           "Output file; written under a temporary name and renamed when "
           "complete. Empty: standard output. calibrate: the model file to "
           "write; simulate-recordings: the recordings directory.");
+ABSL_FLAG(bool, expand, false,
+          "behave: write the gaze script the behaviour chose (proto3 JSON of "
+          "headeye.v1.GazeScript) instead of its frames.");
+ABSL_FLAG(bool, plot, false,
+          "behave: draw the frames to --out (FILE.svg or FILE.png) with the "
+          "conversation's turns marked and the time on the partner's face "
+          "shaded.");
 ABSL_FLAG(bool, compare_modes, false,
           "plot: draw gaze_locked, paper and natural side by side, sharing "
           "the axes (--mode is ignored).");
@@ -466,6 +473,8 @@ int main(int argc, char** argv) {
   options.format = absl::GetFlag(FLAGS_format);
   options.out = absl::GetFlag(FLAGS_out);
   options.compare_modes = absl::GetFlag(FLAGS_compare_modes);
+  options.expand = absl::GetFlag(FLAGS_expand);
+  options.plot = absl::GetFlag(FLAGS_plot);
   options.velocity = absl::GetFlag(FLAGS_velocity);
   options.model = absl::GetFlag(FLAGS_model);
   options.recordings = absl::GetFlag(FLAGS_recordings);

@@ -25,3 +25,8 @@ if(HEADEYE_BUILD_CALIBRATION)
   headeye_test(headeye_cli_calibrate_test LABEL client
     SOURCES cli_calibrate_test.cc LIBS headeye::model_file TIMEOUT 600)
 endif()
+# `headeye behave`: --expand is the library's script, the frames those of
+# the script in every format, locally and through a server, bad requests
+# named by path, the plot's turn marks.
+headeye_test(headeye_cli_behave_test LABEL client SOURCES cli_behave_test.cc
+  LIBS headeye_behaviour_wire headeye::strict_json)

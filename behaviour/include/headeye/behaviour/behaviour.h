@@ -39,6 +39,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "headeye/model/frame.h"
 #include "headeye/model/limits.h"
 #include "headeye/model/script.h"
 #include "headeye/model/tables.h"
@@ -134,6 +135,15 @@ struct FaceTriangle {
   Vec3 points[3];
 };
 FaceTriangle PartnerFace(const Vec3& partner_eyes, const Vec3& eye_midpoint);
+
+// The angle, degrees in [0, 180], between frame `f`'s gaze (direction
+// d(gaze_yaw_deg, gaze_pitch_deg)) and the direction to `point` from the
+// frame's eye midpoint (`eye_midpoint` at rest, turned with the head by
+// R = Ry(head_yaw) Rx(-head_pitch)).
+double GazeAngleToDeg(const Frame& f, const Vec3& point,
+                      const Vec3& eye_midpoint);
+// The gaze is on the partner's face within this angle of partner_eyes.
+inline constexpr double kOnFaceDeg = 4.0;
 
 // The behaviour fields' bounds (limits.h's table format); a span's field as
 // "spans[k].<name>", a turn's as "spans[k].conversation.turns[j].<name>",

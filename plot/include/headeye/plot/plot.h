@@ -46,6 +46,17 @@ struct PlotTarget {
   double pitch_deg = 0.0;  // Body frame, + up.
 };
 
+// A stretch of clip time, seconds, start_s < end_s.
+struct PlotSpan {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+// A labelled instant of clip time ("speaking" at a turn's start).
+struct PlotMark {
+  double time_s = 0.0;
+  std::string label;
+};
+
 // What a clip is, for drawing it beside its frames: one description for a
 // single shift and a gaze script alike (DescribeShift, DescribeScript).
 struct ClipDescription {
@@ -67,6 +78,11 @@ struct ClipDescription {
   // the bands follow the frames' eye_phase and head_phase (each run of one
   // phase from its first frame to the next run's first).
   std::optional<GazePlan> plan;
+  // A behaviour's marks (plot/behaviour_marks.cc): stretches of time shaded
+  // behind the curves (the gaze on a partner's face) and labelled vertical
+  // lines (turns); empty for plain clips.
+  std::vector<PlotSpan> shaded = {};
+  std::vector<PlotMark> marks = {};
 };
 
 // The description of the single shift `plan` describes: its one target
@@ -180,6 +196,9 @@ inline constexpr Rgb kGazeColour = {44, 160, 44};   // Green.
 inline constexpr Rgb kTargetColour = {90, 90, 90};  // Dark grey, dashed.
 inline constexpr Rgb kLidColour = {140, 86, 75};    // Brown, the closure.
 inline constexpr double kCurveWidthPx = 2.5;
+// ClipDescription's shaded spans (translucent) and marks.
+inline constexpr Rgb kShadedColour = {44, 160, 44};  // Green.
+inline constexpr Rgb kMarkColour = {120, 40, 160};   // Purple.
 
 // Draws the panels and writes the image to `out` (binary for PNG). Errors:
 // those of LayoutPlot; INTERNAL if cairo fails; DATA_LOSS if the stream does.
