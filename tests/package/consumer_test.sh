@@ -5,6 +5,7 @@
 # consumer_test.sh BUILD_DIR CONSUMERS_DIR SERVER_BINARY CMAKE [SANITIZE]
 # Installs BUILD_DIR into a fresh prefix, then builds against it, with
 # find_package(headeye) alone:
+#   CONSUMERS_DIR/behaviour_consumer  the behaviour component (and model) only
 #   CONSUMERS_DIR/model_consumer  the model component only, with Protobuf,
 #                                 gRPC and OpenSSL made unfindable; it runs
 #                                 a Clip in-process;
@@ -89,6 +90,15 @@ fi
 out=$("$work/model_consumer-build/headeye_model_consumer")
 [ "$out" = "frames 121 gaze_end 54.12" ] ||
   { echo "consumer_test: the model-only consumer printed '$out'"; exit 1; }
+
+step "behaviours alone: find_package(headeye COMPONENTS behaviour) without Protobuf, gRPC"
+build behaviour_consumer -DCMAKE_DISABLE_FIND_PACKAGE_Protobuf=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_gRPC=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenSSL=ON
+out=$("$work/behaviour_consumer-build/headeye_behaviour_consumer")
+case "$out" in
+  "targets "*" frames 301") ;;
+  *) echo "consumer_test: the behaviour consumer printed '$out'"; exit 1 ;;
+esac
 
 step "the C API alone: find_package(headeye COMPONENTS c) in a C project"
 build c_consumer
