@@ -4,10 +4,9 @@
 // Behaviour-spec section 7's statistics over long seeded runs (ten minutes
 // of clip per role), each measured twice: on the gaze the chosen targets
 // ask for (the current target's direction, sampled at the clip's frames),
-// and on the synthesized frames' gaze (NATURAL). The frames' measures need
-// the model to fixate point targets; where the model in this build does
-// not (a probe shows), those tests skip and say so. Then determinism by
-// seed and causality (2.9).
+// and on the synthesized frames' gaze (NATURAL, each eye fixating the
+// point targets), as section 7 asks. Then determinism by seed and
+// causality (2.9).
 
 #include <algorithm>
 #include <cmath>
@@ -121,44 +120,7 @@ std::vector<Sample> FrameTrack(const GazeScript& s) {
   return out;
 }
 
-// Whether this build's model turns the eyes to a point target: a point 30
-// degrees to the side must move the gaze there.
-bool ModelFixatesPoints() {
-  GazeScript s;
-  s.fps = kFps;
-  s.mode = SynthesisMode::kNatural;
-  s.end_time_s = 2.0;
-  GazeTarget t;
-  t.position = Vec3{std::sin(30 * kRad), 0.10, 0.09 + std::cos(30 * kRad)};
-  s.targets = {t};
-  absl::StatusOr<Clip> clip = Clip::Make(s);
-  if (!clip.ok()) return false;
-  const Frame f = clip->EvaluateFrame(clip->frame_count() - 1);
-  return std::abs(f.gaze_yaw_deg - 30.0) < 3.0;
-}
-
-// The frames of the script with each point target replaced by its
-// direction from the eye midpoint at rest (a target at infinity): the
-// model's timing, transit and head without the points' parallax and
-// vergence, measured from the midpoint at rest. Until the model fixates
-// points this is how the frames' statistics are checked.
-std::vector<Sample> DirectionFrameTrack(GazeScript s) {
-  const Vec3 m = s.rig.eye_midpoint.value_or(kDefaultEyeMidpoint);
-  for (GazeTarget& t : s.targets) {
-    if (!t.position) continue;
-    const Vec3 p = *t.position;
-    t.yaw_deg = std::atan2(p.x_m - m.x_m, p.z_m - m.z_m) / kRad;
-    t.pitch_deg =
-        std::atan2(p.y_m - m.y_m, std::hypot(p.x_m - m.x_m, p.z_m - m.z_m)) /
-        kRad;
-    t.position.reset();
-  }
-  std::vector<Sample> track = FrameTrack(s);
-  for (Sample& sample : track) sample.from = m;
-  return track;
-}
-
-enum class Measure { kTargets, kFrames, kDirectionFrames };
+enum class Measure { kTargets, kFrames };
 
 const char* NameOf(Measure m) {
   switch (m) {
@@ -166,8 +128,6 @@ const char* NameOf(Measure m) {
       return "targets";
     case Measure::kFrames:
       return "frames";
-    case Measure::kDirectionFrames:
-      return "frames of directions";
   }
   return "";
 }
@@ -178,8 +138,6 @@ std::vector<Sample> Track(const GazeScript& s, Measure m) {
       return TargetTrack(s);
     case Measure::kFrames:
       return FrameTrack(s);
-    case Measure::kDirectionFrames:
-      return DirectionFrameTrack(s);
   }
   return {};
 }
@@ -390,14 +348,7 @@ TEST(ConversationStatisticsTest, TargetsMeetSection71) {
 }
 
 TEST(ConversationStatisticsTest, FramesMeetSection71) {
-  if (!ModelFixatesPoints()) {
-    GTEST_SKIP() << "this build's model does not fixate point targets yet";
-  }
   ExpectConversationStatistics(Measure::kFrames);
-}
-
-TEST(ConversationStatisticsTest, FramesOfDirectionsMeetSection71) {
-  ExpectConversationStatistics(Measure::kDirectionFrames);
 }
 
 TEST(ConversationStatisticsTest, EyeContactFollowsItsTunables) {
@@ -496,14 +447,7 @@ TEST(IdleStatisticsTest, TargetsMeetSection72WithPoints) {
 }
 
 TEST(IdleStatisticsTest, FramesMeetSection72WithPoints) {
-  if (!ModelFixatesPoints()) {
-    GTEST_SKIP() << "this build's model does not fixate point targets yet";
-  }
   ExpectIdleWithPoints(Measure::kFrames);
-}
-
-TEST(IdleStatisticsTest, FramesOfDirectionsMeetSection72WithPoints) {
-  ExpectIdleWithPoints(Measure::kDirectionFrames);
 }
 
 TEST(IdleStatisticsTest, SharesFollowSalienceForOtherPointSets) {
@@ -572,7 +516,6 @@ TEST(IdleStatisticsTest, LookingAboutTargets) {
 }
 
 TEST(IdleStatisticsTest, LookingAboutFrames) {
-  // Angle targets: the model plays them whatever its point support.
   ExpectLookingAbout(Measure::kFrames);
 }
 

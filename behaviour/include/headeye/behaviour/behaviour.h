@@ -120,7 +120,6 @@ struct BehaviourRequest {
 inline constexpr size_t kMaxSpans = 1000;
 inline constexpr size_t kMaxTurns = 10000;
 inline constexpr size_t kMaxPointsOfInterest = 100;
-inline constexpr double kMinPointDistanceM = 0.15;
 // How long before a turn starts the conversation may know of it, seconds.
 inline constexpr double kTurnNoticeS = 1.5;
 inline constexpr double kDefaultIdleFixationS = 2.0;
