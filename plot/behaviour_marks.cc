@@ -8,9 +8,9 @@
 namespace headeye::plot::internal {
 namespace {
 
-constexpr double kShadeAlpha = 0.16;
+constexpr double kShadeAlpha = 0.28;
 constexpr double kMarkWidthPx = 1.5;
-constexpr double kLabelSizePx = 10.0;
+constexpr double kLabelSizePx = 11.0;
 
 void SetColour(cairo_t* cr, Rgb c, double alpha) {
   cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, alpha);

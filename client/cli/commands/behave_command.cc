@@ -107,9 +107,8 @@ void AddBehaviourMarks(const BehaviourRequest& request,
       continue;
     }
     for (const Turn& turn : talk->turns) {
-      description->marks.push_back({turn.start_s, turn.role == Role::kSpeaking
-                                                      ? "speaking"
-                                                      : "listening"});
+      description->marks.push_back(
+          {turn.start_s, turn.role == Role::kSpeaking ? "S" : "L"});
     }
     std::optional<double> since;
     double last = span.start_s;
@@ -136,8 +135,9 @@ absl::Status PlotBehaviour(const BehaveOptions& options, Client& client,
   const GazeScript& script = std::get<GazeScript>(clip.source);
   plot::PlotClip panel;
   panel.description = plot::DescribeScript(script);
-  // Hundreds of targets: their levels, not their labels.
-  panel.description.mark_onsets = false;
+  // Hundreds of targets, most of them points: the curves, the turns and
+  // the face time say what they do better than their levels would.
+  panel.description.targets.clear();
   absl::Status streamed = StreamClip(client, clip, [&panel](const Frame& f) {
     panel.frames.push_back(f);
     return absl::OkStatus();
@@ -146,8 +146,9 @@ absl::Status PlotBehaviour(const BehaveOptions& options, Client& client,
   AddBehaviourMarks(request, panel.frames, &panel.description);
   plot::PlotOptions plot_options;
   plot_options.title = absl::StrCat(
-      "Gaze behaviour: ", request.spans.size(), " spans, ",
-      script.targets.size(), " targets; shaded: gaze on the partner's face");
+      "Gaze behaviour, ", script.targets.size(),
+      " targets: green = gaze on the partner's face, lines = turns (S "
+      "speaking, L listening)");
   AtomicFile file(options.output.out);
   absl::StatusOr<std::ostream*> opened = file.Open();
   if (!opened.ok()) return OutError(opened.status());
