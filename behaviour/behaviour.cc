@@ -427,6 +427,9 @@ constexpr double kScanMedianS = 0.6;
 constexpr double kScanSigma = 0.3;
 constexpr double kScanMinS = 0.3;
 constexpr double kScanMaxS = 1.2;
+// How long an aversion's start still looks like the face on the frames
+// (measured: planned aversions show about this much shorter), seconds.
+constexpr double kAversionLagS = 0.25;
 // Before a turn's end the gaze is back on the face this long, seconds.
 constexpr double kLookBackS = 1.0;
 // Role time before the face episodes are steered toward the share.
@@ -592,7 +595,11 @@ class ConversationPlanner {
     // known only later.
     out_.Point(t, Add(eye_, Scale(direction, distance_)), length);
     on_face_ = false;
-    Account(t, back, false);
+    // The frames' gaze is still on the face while the shift away starts
+    // (latency and the saccade's first part), which the share counts.
+    const double lag = std::min(kAversionLagS, back - t);
+    Account(t, t + lag, true);
+    Account(t + lag, back, false);
     return back;
   }
 

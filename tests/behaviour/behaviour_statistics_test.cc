@@ -361,10 +361,14 @@ TEST(ConversationStatisticsTest, EyeContactFollowsItsTunables) {
     absl::StatusOr<GazeScript> script = ExpandBehaviour(d.request);
     ASSERT_TRUE(script.ok()) << script.status();
     const ConversationStats st =
-        MeasureConversation(d, Track(*script, Measure::kTargets));
+        MeasureConversation(d, Track(*script, Measure::kFrames));
     share[high][0] = st.face_share[0];
     share[high][1] = st.face_share[1];
   }
+  std::printf(
+      "[ frames ] face shares at the tunables' ends: listening 0.65 -> %.3f, "
+      "0.85 -> %.3f; speaking 0.35 -> %.3f, 0.5 -> %.3f\n",
+      share[0][0], share[1][0], share[0][1], share[1][1]);
   EXPECT_GT(share[1][0], share[0][0] + 0.05);
   EXPECT_GT(share[1][1], share[0][1] + 0.05);
   for (int high = 0; high < 2; ++high) {
