@@ -250,6 +250,24 @@ TEST(BehaviourValidationTest, ScriptFieldsTheModelRefusesAreNamedUnderScript) {
   EXPECT_EQ(InvalidField(s), "script.start.head_yaw_deg") << s;
 }
 
+TEST(BehaviourValidationTest, ABehaviourNeedingTooManyTargetsIsRefused) {
+  // 10000 turns of 0.35 s: at least a target a turn, and more.
+  BehaviourRequest r = Valid();
+  r.script.end_time_s = 3600;
+  r.spans.resize(1);
+  r.spans[0].end_s = 3600;
+  auto& turns = TalkOf(r).turns;
+  turns.clear();
+  for (int i = 0; i < 10000; ++i) {
+    turns.push_back({i * 0.35, i % 2 ? Role::kSpeaking : Role::kListening});
+  }
+  ASSERT_TRUE(ValidateBehaviourRequest(r).ok());
+  const absl::Status s = ExpandBehaviour(r).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(InvalidField(s), "script.end_time_s") << s;
+  EXPECT_THAT(std::string(s.message()), HasSubstr("more than a script holds"));
+}
+
 TEST(BehaviourValidationTest, EdgesOfTheRangesAreAccepted) {
   BehaviourRequest r = Valid();
   r.script.end_time_s = 3600;
