@@ -140,11 +140,11 @@ TEST(CliBehaveTest, PlotMarksTheTurns) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string text = ReadFile(svg);
   EXPECT_THAT(text, HasSubstr("<svg"));
-  // One purple mark a turn (21 turns), drawn in the yaw and pitch rows.
+  // One near-black mark a turn (21 turns), in the yaw and pitch rows.
   size_t marks = 0;
-  for (size_t at = text.find("rgb(47.058824%,15.686275%,62.745098%)");
+  for (size_t at = text.find("rgb(11.764706%,11.764706%,11.764706%)");
        at != std::string::npos;
-       at = text.find("rgb(47.058824%,15.686275%,62.745098%)", at + 1)) {
+       at = text.find("rgb(11.764706%,11.764706%,11.764706%)", at + 1)) {
     ++marks;
   }
   EXPECT_GE(marks, 21u);

@@ -211,7 +211,7 @@ inline constexpr Rgb kUpperLidColour = kLidColour;
 inline constexpr double kCurveWidthPx = 2.5;
 // ClipDescription's shaded spans (translucent) and marks.
 inline constexpr Rgb kShadedColour = {44, 160, 44};  // Green.
-inline constexpr Rgb kMarkColour = {120, 40, 160};   // Purple.
+inline constexpr Rgb kMarkColour = {30, 30, 30};     // Near black.
 
 // Draws the panels and writes the image to `out` (binary for PNG). Errors:
 // those of LayoutPlot; INTERNAL if cairo fails; DATA_LOSS if the stream does.
