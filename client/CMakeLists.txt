@@ -4,6 +4,7 @@
 find_package(gRPC CONFIG REQUIRED)
 add_library(headeye_client
   health.cc
+  live_session.cc
   local_client.cc
   remote_client.cc
 )
@@ -26,6 +27,7 @@ if(HEADEYE_BUILD_CLI)
     cli/commands.cc
     cli/commands/behave_command.cc
     cli/commands/health_command.cc
+    cli/commands/live_command.cc
     cli/commands/models_command.cc
     cli/commands/plan_command.cc
     cli/commands/plot_command.cc
@@ -53,4 +55,5 @@ if(HEADEYE_BUILD_CLI)
   target_link_libraries(headeye PRIVATE headeye_cli gRPC::gpr absl::flags
     absl::flags_usage absl::flags_reflection)
   install(TARGETS headeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_subdirectory(view)  # view and play: their sources, the page, its install.
 endif()

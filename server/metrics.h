@@ -60,10 +60,11 @@ enum class Method {
   kSynthesize = 0,
   kPlan = 1,
   kSynthesizeScript = 2,
-  kExpandBehaviour = 3,
-  kSynthesizeBehaviour = 4,
+  kLive = 3,
+  kExpandBehaviour = 4,
+  kSynthesizeBehaviour = 5,
 };
-inline constexpr int kMethodCount = 5;
+inline constexpr int kMethodCount = 6;
 // Whether `method` streams frames (Plan and ExpandBehaviour are unary).
 inline constexpr bool IsStream(Method method) {
   return method != Method::kPlan && method != Method::kExpandBehaviour;
@@ -100,6 +101,9 @@ class Metrics {
   // A call refused by a limit ("max_calls_total", "max_frames_per_call").
   void LimitRejected(absl::string_view limit);
   void LogLinesDropped(uint64_t lines);
+  // Live sessions: characters joining (+) or leaving (-), events applied.
+  void LiveCharacters(int64_t delta);
+  void LiveEvents(uint64_t events);
   // The server's accept loop: a connection taken, or accept() put off
   // because no descriptor (or buffer) was free.
   void ConnectionAccepted();
@@ -117,6 +121,17 @@ class Metrics {
   uint64_t stalled_streams() const {
     return stalled_streams_.load(std::memory_order_relaxed);
   }
+  int64_t live_characters() const {
+    return live_characters_.load(std::memory_order_relaxed);
+  }
+  uint64_t live_events() const {
+    return live_events_.load(std::memory_order_relaxed);
+  }
+  uint64_t live_frames() const {
+    return live_frames_.load(std::memory_order_relaxed);
+  }
+  // A LiveOutput of `frames` frames, `bytes` bytes (FramesSent as well).
+  void LiveFramesSent(uint64_t frames, size_t bytes);
 
   // Distinct client labels of client_refusals_total; more are "other", so
   // that clients picking new addresses cannot grow the metrics unbounded.
@@ -151,6 +166,9 @@ class Metrics {
   std::atomic<uint64_t> frames_sent_{0};
   std::atomic<uint64_t> bytes_sent_{0};
   std::atomic<uint64_t> log_lines_dropped_{0};
+  std::atomic<int64_t> live_characters_{0};
+  std::atomic<uint64_t> live_events_{0};
+  std::atomic<uint64_t> live_frames_{0};
   std::atomic<uint64_t> connections_accepted_{0};
   std::atomic<uint64_t> accept_postponed_{0};
   // Rare events (refusals): a map under a mutex is cheap enough.

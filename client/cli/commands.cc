@@ -7,11 +7,14 @@
 #include "absl/strings/str_join.h"
 #include "client/cli/commands/behave_command.h"
 #include "client/cli/commands/health_command.h"
+#include "client/cli/commands/live_command.h"
 #include "client/cli/commands/models_command.h"
 #include "client/cli/commands/plan_command.h"
+#include "client/cli/commands/play_command.h"
 #include "client/cli/commands/plot_command.h"
 #include "client/cli/commands/script_command.h"
 #include "client/cli/commands/synth_command.h"
+#include "client/cli/commands/view_command.h"
 #ifdef HEADEYE_HAVE_CALIBRATION
 #include "client/cli/calibration_commands.h"
 #endif
@@ -107,6 +110,12 @@ const std::vector<Command>& Commands() {
          return RunClientCommand(o, e, &BehaveOptionsFrom, &RunBehave);
        },
        1},
+      {"live", "FILE.jsonl|- [--format csv|jsonl] [--out DIR]",
+       "drive a live session (docs/live.md): one headeye.v1.LiveInput in\n"
+       "proto3 JSON a line (add, events, remove, advance_to_s), read\n"
+       "strictly; frames as they become due, as CSV with an id column (or\n"
+       "--out DIR: one CSV file a character) or JSONL with the id",
+       WithBackEnd({"--format", "--out"}), &LiveCommand, 1},
       {"plan", "--angle DEG --display-time S --fps HZ [--mode M]",
        "print a shift's plan (timeline, parameters, frame count) as JSON",
        WithBackEnd({"--angle", "--display-time", "--fps", "--mode"}),
@@ -124,6 +133,21 @@ const std::vector<Command>& Commands() {
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &PlotOptionsFrom, &RunPlot);
        }},
+      {"view", "[--listen HOST:PORT] [--assets DIR]",
+       "serve a page that plays scripts in a browser: a 3-D head and eyes,\n"
+       "the curves, a script editor with the examples (docs/viewer.md)",
+       WithBackEnd({"--listen", "--assets"}), &ViewCommand},
+      {"play",
+       "FILE.json|- --vmc HOST:PORT [--speed X] [--mode M] [--blinks]\n"
+       "[--seed N] [--start-frame K]",
+       "play a gaze script in real time as VMC protocol OSC bundles over\n"
+       "UDP: Neck, Head, LeftEye, RightEye, Blink_L, Blink_R",
+       WithBackEnd({"--vmc", "--speed", "--mode", "--start-frame", "--blinks",
+                    "--seed"}),
+       [](const CliOptions& o, const CommandEnv& e) {
+         return RunClientCommand(o, e, &PlayOptionsFrom, &RunPlay);
+       },
+       1},
       {"health",
        "[--target HOST:PORT]",
        "print the server's grpc.health.v1 status; exit 0 only when SERVING",

@@ -33,3 +33,5 @@ endif()
 # named by path, the plot's turn marks.
 headeye_test(headeye_cli_behave_test LABEL client SOURCES cli_behave_test.cc
   LIBS headeye_behaviour_wire headeye::strict_json)
+# `headeye live`: local = remote = the scripts, JSONL and --out DIR, errors.
+headeye_test(headeye_cli_live_test LABEL client SOURCES cli_live_test.cc)

@@ -47,3 +47,8 @@ endforeach()
 headeye_test(headeye_behaviour_service_test LABEL server
   SOURCES behaviour_service_test.cc
   LIBS headeye_behaviour_wire headeye_health_proto)
+# Live sessions on the real binary: remote = local = SynthesizeScript, the
+# error rows, flow control, 10,000 characters, SIGTERM and rebuilding.
+headeye_test(headeye_live_service_test LABEL server
+  SOURCES live_service_test.cc
+  LIBS headeye_server headeye::client headeye::wire headeye_health_proto)
