@@ -60,9 +60,15 @@ enum class Method {
   kSynthesize = 0,
   kPlan = 1,
   kSynthesizeScript = 2,
-  kLive = 3
+  kLive = 3,
+  kExpandBehaviour = 4,
+  kSynthesizeBehaviour = 5,
 };
-inline constexpr int kMethodCount = 4;
+inline constexpr int kMethodCount = 6;
+// Whether `method` streams frames (Plan and ExpandBehaviour are unary).
+inline constexpr bool IsStream(Method method) {
+  return method != Method::kPlan && method != Method::kExpandBehaviour;
+}
 absl::string_view MethodName(Method method);
 
 class Metrics {

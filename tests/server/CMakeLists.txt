@@ -41,6 +41,12 @@ foreach(suite logs server quota)
     SOURCES hostile_${suite}_test.cc
     LIBS headeye_server headeye::wire headeye_health_proto)
 endforeach()
+# ExpandBehaviour and SynthesizeBehaviour on the real binary: the error
+# table over the wire, the library's script, and SynthesizeBehaviour equal
+# to SynthesizeScript of the expansion chunk for chunk.
+headeye_test(headeye_behaviour_service_test LABEL server
+  SOURCES behaviour_service_test.cc
+  LIBS headeye_behaviour_wire headeye_health_proto)
 # Live sessions on the real binary: remote = local = SynthesizeScript, the
 # error rows, flow control, 10,000 characters, SIGTERM and rebuilding.
 headeye_test(headeye_live_service_test LABEL server

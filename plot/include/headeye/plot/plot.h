@@ -52,6 +52,17 @@ struct PlotTarget {
   bool in_space = false;
 };
 
+// A stretch of clip time, seconds, start_s < end_s.
+struct PlotSpan {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+// A labelled instant of clip time ("speaking" at a turn's start).
+struct PlotMark {
+  double time_s = 0.0;
+  std::string label;
+};
+
 // What a clip is, for drawing it beside its frames: one description for a
 // single shift and a gaze script alike (DescribeShift, DescribeScript).
 struct ClipDescription {
@@ -73,6 +84,11 @@ struct ClipDescription {
   // the bands follow the frames' eye_phase and head_phase (each run of one
   // phase from its first frame to the next run's first).
   std::optional<GazePlan> plan;
+  // A behaviour's marks (plot/behaviour_marks.cc): stretches of time shaded
+  // behind the curves (the gaze on a partner's face) and labelled vertical
+  // lines (turns); empty for plain clips.
+  std::vector<PlotSpan> shaded = {};
+  std::vector<PlotMark> marks = {};
 };
 
 // The description of the single shift `plan` describes: its one target
@@ -193,6 +209,9 @@ inline constexpr Rgb kRightEyeColour = {148, 103, 189};  // Purple.
 // upper_lid_deg in the pitch row, dashed, where a frame has it.
 inline constexpr Rgb kUpperLidColour = kLidColour;
 inline constexpr double kCurveWidthPx = 2.5;
+// ClipDescription's shaded spans (translucent) and marks.
+inline constexpr Rgb kShadedColour = {44, 160, 44};  // Green.
+inline constexpr Rgb kMarkColour = {30, 30, 30};     // Near black.
 
 // Draws the panels and writes the image to `out` (binary for PNG). Errors:
 // those of LayoutPlot; INTERNAL if cairo fails; DATA_LOSS if the stream does.
