@@ -14,8 +14,10 @@ headeye_fuzzer(headeye_tables_fuzzer tables_fuzzer.cc headeye::model)
 headeye_fuzzer(headeye_script_fuzzer script_fuzzer.cc headeye::wire headeye::model)
 headeye_fuzzer(headeye_model_file_fuzzer model_file_fuzzer.cc
   headeye::model_file headeye::model)
-headeye_fuzzer(headeye_rig_file_fuzzer rig_file_fuzzer.cc headeye::export
-  headeye::model)
+if(HEADEYE_BUILD_EXPORT)
+  headeye_fuzzer(headeye_rig_file_fuzzer rig_file_fuzzer.cc headeye::export
+    headeye::model)
+endif()
 if(HEADEYE_BUILD_C_API)
   headeye_fuzzer(headeye_capi_fuzzer capi_fuzzer.cc headeye::c headeye::model)
 endif()

@@ -47,12 +47,15 @@ void CheckFrame(const headeye_frame& f, uint32_t index) {
     Check(Finite(v));
   }
   Check(f.eyelid_closure >= 0.0 && f.eyelid_closure <= 1.0);
-  Check(f.left_eye_yaw_deg == f.eye_yaw_deg &&
-        f.right_eye_yaw_deg == f.eye_yaw_deg);
-  Check(f.left_eye_pitch_deg == f.eye_pitch_deg &&
-        f.right_eye_pitch_deg == f.eye_pitch_deg);
-  Check(f.target_yaw_deg == 0.0 && f.target_pitch_deg == 0.0 &&
-        f.fixation_distance_m == 0.0 && f.upper_lid_deg == 0.0);
+  // Points, paths and life make the eyes, the target and the lid move on
+  // their own (their values are the model's tests'); here they are finite,
+  // and a distance is never negative.
+  for (double v : {f.left_eye_yaw_deg, f.right_eye_yaw_deg,
+                   f.left_eye_pitch_deg, f.right_eye_pitch_deg,
+                   f.target_yaw_deg, f.target_pitch_deg, f.upper_lid_deg}) {
+    Check(Finite(v));
+  }
+  Check(Finite(f.fixation_distance_m) && f.fixation_distance_m >= 0.0);
 }
 
 // [first, first + count) in one call and in pieces of `piece`: the same

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -129,6 +130,24 @@ std::string FirstOffence(const headeye::v1::GazeScript& proto,
   return "";
 }
 
+bool ThirdRoundFieldSet(const headeye::v1::GazeScript& proto,
+                        const std::string& field) {
+  if (field.rfind("rig.", 0) == 0) return proto.has_rig();
+  if (field == "life") return proto.has_life();
+  if (field == "blink_rate_per_min") return proto.blink_rate_per_min() != 0;
+  if (field.rfind("targets[", 0) != 0) return false;
+  const size_t close = field.find(']');
+  if (close == std::string::npos) return false;
+  const std::string rest = field.substr(close + 1);
+  if (rest.rfind(".position", 0) != 0 && rest.rfind(".path", 0) != 0) {
+    return false;
+  }
+  const int k = std::atoi(field.c_str() + 8);
+  if (k < 0 || k >= proto.targets_size()) return false;
+  const headeye::v1::GazeTarget& t = proto.targets(k);
+  return t.has_position() || t.path_size() > 0;
+}
+
 void CheckRefusal(const headeye::v1::GazeScript& proto,
                   const absl::Status& status, const std::string& expected) {
   Check(status.code() == absl::StatusCode::kInvalidArgument);
@@ -136,6 +155,10 @@ void CheckRefusal(const headeye::v1::GazeScript& proto,
   Check(!field.empty());
   Check(std::string(status.message()).find(field) != std::string::npos);
   if (field == expected) return;
+  // The third round's fields (points, paths, the rig, life, the blink rate)
+  // have their own oracle in the model's tests; here a refusal naming one
+  // must name a field the input sets.
+  if (ThirdRoundFieldSet(proto, field)) return;
   // Not an offence of the ranges: the frame cap on the targets' implied
   // length (fps), then the transport's frames_per_chunk.
   Check(expected.empty());
