@@ -232,6 +232,17 @@ TEST(HostileLogsTest, GrpcsOwnLinesAreRateLimited) {
     bool timed_out = false;
     connection.Read(milliseconds(2000), &timed_out);
   }
+  // On a fast machine the whole flood fits in the limiter's first second;
+  // the count of what it dropped rides on the next line let through, so
+  // one more handshake error once the budget has refilled.
+  std::this_thread::sleep_for(milliseconds(1100));
+  {
+    RawHttp2Connection connection(server.port());
+    ASSERT_TRUE(connection.connected());
+    connection.SendPreface();
+    bool timed_out = false;
+    connection.Read(milliseconds(2000), &timed_out);
+  }
   std::this_thread::sleep_for(milliseconds(300));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
