@@ -119,26 +119,36 @@ absl::StatusOr<ClipInput> ParseScriptClip(const std::string& json,
                     overrides.start_frame.value_or(proto.start_frame()));
 }
 
+absl::StatusOr<std::string> ReadCommandInput(const std::string& command,
+                                             const std::string& what,
+                                             const std::string& path,
+                                             std::istream& in) {
+  if (path.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        command, ": expected the ", what,
+        " (FILE.json, or - for standard input) after the command"));
+  }
+  std::string text;
+  if (path == "-") {
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  } else {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) {
+      return absl::NotFoundError(absl::StrCat(command, ": cannot read ", path));
+    }
+    text.assign(std::istreambuf_iterator<char>(file), {});
+  }
+  return text;
+}
+
 absl::StatusOr<ClipInput> ReadScriptClip(const std::string& path,
                                          std::istream& in,
                                          const ScriptOverrides& overrides,
                                          const ModelChoice& model) {
-  if (path.empty()) {
-    return absl::InvalidArgumentError(
-        "script: expected the script file (FILE.json, or - for standard "
-        "input) after the command");
-  }
-  std::string json;
-  if (path == "-") {
-    json.assign(std::istreambuf_iterator<char>(in), {});
-  } else {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-      return absl::NotFoundError(absl::StrCat("script: cannot read ", path));
-    }
-    json.assign(std::istreambuf_iterator<char>(file), {});
-  }
-  return ParseScriptClip(json, overrides, model);
+  absl::StatusOr<std::string> json =
+      ReadCommandInput("script", "script file", path, in);
+  if (!json.ok()) return json.status();
+  return ParseScriptClip(*json, overrides, model);
 }
 
 GazeScript ScriptForRequest(const GazeRequest& request, uint64_t seed,

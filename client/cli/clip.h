@@ -60,6 +60,14 @@ absl::StatusOr<ScriptOverrides> ScriptOverridesFrom(const CliOptions& options);
 // strict JSON, "script: not a headeye.v1.GazeScript ..." for protobuf's
 // refusals, "script: PATH ..." for values out of range (the field path as
 // payload); NOT_FOUND "script: cannot read PATH".
+// The text of the file `path`, or all of `in` when path is "-".
+// INVALID_ARGUMENT "<command>: expected the <what> ..." when path is empty,
+// NOT_FOUND "<command>: cannot read <path>" when the file cannot be opened.
+absl::StatusOr<std::string> ReadCommandInput(const std::string& command,
+                                             const std::string& what,
+                                             const std::string& path,
+                                             std::istream& in);
+
 absl::StatusOr<ClipInput> ReadScriptClip(const std::string& path,
                                          std::istream& in,
                                          const ScriptOverrides& overrides,

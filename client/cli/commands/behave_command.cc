@@ -3,14 +3,13 @@
 
 #include "client/cli/commands/behave_command.h"
 
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <utility>
 #include <variant>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/cli/clip.h"
 #include "common/atomic_file.h"
 #include "google/protobuf/util/json_util.h"
 #include "headeye/behaviour/behaviour.h"
@@ -36,23 +35,11 @@ absl::Status BehaveError(const absl::Status& status) {
 
 absl::StatusOr<v1::BehaviourRequest> ReadRequest(const std::string& path,
                                                  std::istream& in) {
-  if (path.empty()) {
-    return absl::InvalidArgumentError(
-        "behave: expected the request file (FILE.json, or - for standard "
-        "input) after the command");
-  }
-  std::string json;
-  if (path == "-") {
-    json.assign(std::istreambuf_iterator<char>(in), {});
-  } else {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-      return absl::NotFoundError(absl::StrCat("behave: cannot read ", path));
-    }
-    json.assign(std::istreambuf_iterator<char>(file), {});
-  }
+  absl::StatusOr<std::string> json =
+      ReadCommandInput("behave", "request file", path, in);
+  if (!json.ok()) return json.status();
   v1::BehaviourRequest proto;
-  if (absl::Status s = wire::StrictJsonToMessage(json, &proto); !s.ok()) {
+  if (absl::Status s = wire::StrictJsonToMessage(*json, &proto); !s.ok()) {
     return BehaveError(s);
   }
   return proto;
