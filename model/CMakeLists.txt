@@ -30,5 +30,13 @@ target_include_directories(headeye_model PUBLIC
 # Private headers (model/internal/*.h) by their path from the repository
 # root; they are not installed (cmake/install.cmake installs include/ only).
 target_include_directories(headeye_model PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# Frame evaluation is the hot loop of every caller: optimised builds of the
+# model use -O3 even where the configuration says -O2 (RelWithDebInfo). It
+# changes no result: without -ffast-math or FMA (not in the x86-64 baseline)
+# GCC and Clang keep every floating-point operation as written.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(headeye_model PRIVATE
+    $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
+endif()
 target_link_libraries(headeye_model PUBLIC
   absl::status absl::statusor absl::strings absl::cord absl::span)

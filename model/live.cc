@@ -3,8 +3,8 @@
 
 #include "headeye/model/live.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -185,11 +185,23 @@ absl::Status Exhausted(const std::string& path, const std::string& message) {
 
 struct LiveSession::Impl {
   struct Character {
+    uint32_t id = 0;
     double start_s = 0.0;
     LiveClip clip;
     uint32_t next = 0;  // Frames taken.
+    // Each tick takes the next frame or two: the lookups carry over.
+    internal::ScriptCursor cursor;
   };
-  std::map<uint32_t, Character> characters;
+  // Sorted by id (the order frames are taken in): a tick walks them all,
+  // which a contiguous array does fastest; adding and removing are rare.
+  std::vector<Character> characters;
+
+  std::vector<Character>::iterator Find(uint32_t id) {
+    const auto it = std::lower_bound(
+        characters.begin(), characters.end(), id,
+        [](const Character& c, uint32_t key) { return c.id < key; });
+    return it != characters.end() && it->id == id ? it : characters.end();
+  }
   double clock_s = 0.0;
   bool started = false;
   size_t targets = 0;
@@ -214,7 +226,7 @@ struct LiveSession::Impl {
 
   size_t Due(double clock) const {
     size_t total = 0;
-    for (const auto& [id, c] : characters) total += DueEnd(c, clock) - c.next;
+    for (const Character& c : characters) total += DueEnd(c, clock) - c.next;
     return total;
   }
 };
@@ -236,7 +248,7 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
   for (size_t i = 0; i < input.add.size(); ++i) {
     const LiveCharacter& a = input.add[i];
     const std::string at = absl::StrCat("add[", i, "]");
-    if (s.characters.count(a.id) != 0) {
+    if (s.Find(a.id) != s.characters.end()) {
       return Invalid(absl::StrCat(at, ".id"),
                      absl::StrCat(at, ".id ", a.id,
                                   " is already in the session (ids are "
@@ -270,18 +282,26 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
       return Renamed(clip.status(), "", absl::StrCat(at, ".script"), a.id);
     }
     s.targets += a.script.targets.size();
-    s.characters.emplace(a.id, Impl::Character{a.start_s, *std::move(clip)});
+    const auto at_id = std::lower_bound(
+        s.characters.begin(), s.characters.end(), a.id,
+        [](const Impl::Character& c, uint32_t key) { return c.id < key; });
+    s.characters.insert(at_id,
+                        Impl::Character{.id = a.id,
+                                        .start_s = a.start_s,
+                                        .clip = *std::move(clip),
+                                        .next = 0,
+                                        .cursor = {}});
   }
   for (size_t i = 0; i < input.events.size(); ++i) {
     const LiveEvent& e = input.events[i];
     const std::string at = absl::StrCat("events[", i, "]");
-    const auto it = s.characters.find(e.id);
+    const auto it = s.Find(e.id);
     if (it == s.characters.end()) {
       return Invalid(
           absl::StrCat(at, ".id"),
           absl::StrCat(at, ".id ", e.id, " is not a character of the session"));
     }
-    Impl::Character& c = it->second;
+    Impl::Character& c = *it;
     const double onset = e.target.onset_s;
     const std::string onset_path = absl::StrCat(at, ".target.onset_s");
     // Behaviour-spec 6.1: only the future may change. A frame at or after
@@ -309,16 +329,17 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
       return Renamed(st, absl::StrCat(kTargetsField, "[", k, "]"),
                      absl::StrCat(at, ".target"), e.id);
     }
+    c.cursor.ResetCache();
     ++s.targets;
   }
   for (size_t i = 0; i < input.remove.size(); ++i) {
-    const auto it = s.characters.find(input.remove[i]);
+    const auto it = s.Find(input.remove[i]);
     if (it == s.characters.end()) {
       const std::string at = absl::StrCat("remove[", i, "]");
       return Invalid(at, absl::StrCat(at, " ", input.remove[i],
                                       " is not a character of the session"));
     }
-    s.targets -= it->second.clip.target_count();
+    s.targets -= it->clip.target_count();
     s.characters.erase(it);
   }
   const double to = input.advance_to_s;
@@ -352,30 +373,30 @@ size_t LiveSession::TakeDue(
         visit) {
   Impl& s = *impl_;
   size_t total = 0;
-  for (auto it = s.characters.begin(); it != s.characters.end();) {
-    Impl::Character& c = it->second;
+  size_t kept = 0;
+  for (size_t i = 0; i < s.characters.size(); ++i) {
+    Impl::Character& c = s.characters[i];
     const uint32_t end = Impl::DueEnd(c, s.clock_s);
     if (end > c.next) {
       const uint32_t count = end - c.next;
       if (s.scratch.size() < count) s.scratch.resize(count);
       const absl::Span<Frame> frames(s.scratch.data(), count);
-      if (count == 1) {
-        frames[0] = c.clip.EvaluateFrame(c.next);
-      } else {
-        c.clip.Evaluate(c.next, frames);
-      }
-      visit(it->first, frames);
+      internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next, frames,
+                                     &c.cursor);
+      visit(c.id, frames);
       c.next = end;
       total += count;
     }
     // Behaviour-spec 6.3: a character ends at its clip's end.
     if (c.next == c.clip.frame_count()) {
       s.targets -= c.clip.target_count();
-      it = s.characters.erase(it);
-    } else {
-      ++it;
+      continue;
     }
+    if (kept != i) s.characters[kept] = std::move(c);
+    ++kept;
   }
+  s.characters.erase(s.characters.begin() + static_cast<std::ptrdiff_t>(kept),
+                     s.characters.end());
   return total;
 }
 

@@ -720,9 +720,8 @@ void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
     const double margin = free_eye[2];
     free_eye[0] = pos.gaze[0] - pos.head[0];
     free_eye[1] = pos.gaze[1] - pos.head[1];
-    if (OculomotorRadius(range, free_eye[0], free_eye[1]) +
-            margin / std::min(range.yaw_deg, range.pitch_deg) <
-        1.0 - s.natural.width_full_deg / range.yaw_deg) {
+    if (InsideWithMargin(range, free_eye[0], free_eye[1], margin,
+                         s.natural.width_full_deg)) {
       free_eye[2] = 2.0;
     } else {
       free_eye[2] = 1.0;
@@ -791,11 +790,7 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
       free_eye[0] = eye_yaw;
       free_eye[1] = eye_pitch;
       free_eye[2] =
-          OculomotorRadius(range, eye_yaw, eye_pitch) +
-                      margin / std::min(range.yaw_deg, range.pitch_deg) <
-                  1.0
-              ? 2.0
-              : 0.0;
+          InsideWithMargin(range, eye_yaw, eye_pitch, margin, 0.0) ? 2.0 : 0.0;
     }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
@@ -814,6 +809,75 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
   f->head_phase = head_part.where == 0   ? HeadPhase::kLatency
                   : head_part.where == 1 ? HeadPhase::kMovement
                                          : HeadPhase::kHold;
+}
+
+// The time from which shift `s` has settled (ShiftPlan::settled_s): the end
+// of every part EvaluateShift reads in `mode`.
+double SettledTime(const ShiftPlan& s, SynthesisMode mode) {
+  if (s.pursuit != nullptr) return kInfinity;
+  double t = std::max({s.head_movement.end_s, s.eye_saccade.end_s,
+                       s.eye_vor.end_s});
+  if (mode == SynthesisMode::kNatural) {
+    const NaturalShiftPlan& n = s.natural;
+    t = std::max({t, n.desired_gaze.end_s, n.gaze_motion_end_s,
+                  n.head_motion_end_s});
+    if (n.head_braking) t = std::max(t, n.head_brake_s);
+    if (n.gaze_braking) t = std::max(t, n.gaze_brake_s);
+    if (n.width_blend) t = std::max(t, n.width_blend_s);
+    if (s.life.correcting) t = std::max(t, s.life.correction.end_s);
+  }
+  return t;
+}
+
+// Fills s->settled_* by evaluating it once where it settles.
+void SettleShift(SynthesisMode mode, const OculomotorRange& range,
+                 ShiftPlan* s) {
+  s->settled_s = SettledTime(*s, mode);
+  if (s->settled_s == kInfinity) return;
+  // An infinite margin asks EvaluateShift for the demand and the widths.
+  double free_eye[5] = {0.0, 0.0, kInfinity, 0.0, 0.0};
+  EvaluateShift(*s, mode, range, s->settled_s, &s->settled, free_eye);
+  s->settled_demand_deg[0] = free_eye[0];
+  s->settled_demand_deg[1] = free_eye[1];
+  s->settled_width_deg = free_eye[4];
+}
+
+// EvaluateShift, from the settled values once tau >= settled_s: the same
+// bits.
+inline void EvaluateSettling(const ShiftPlan& s, SynthesisMode mode,
+                             const OculomotorRange& range, double tau,
+                             Frame* f, double* free_eye) {
+  if (!(tau >= s.settled_s)) {
+    EvaluateShift(s, mode, range, tau, f, free_eye);
+    return;
+  }
+  const Frame& c = s.settled;
+  f->head_yaw_deg = c.head_yaw_deg;
+  f->eye_yaw_deg = c.eye_yaw_deg;
+  f->gaze_yaw_deg = c.gaze_yaw_deg;
+  f->head_pitch_deg = c.head_pitch_deg;
+  f->eye_pitch_deg = c.eye_pitch_deg;
+  f->gaze_pitch_deg = c.gaze_pitch_deg;
+  f->eye_phase = c.eye_phase;
+  f->head_phase = c.head_phase;
+  if (free_eye == nullptr) return;
+  const double margin = free_eye[2];
+  free_eye[0] = s.settled_demand_deg[0];
+  free_eye[1] = s.settled_demand_deg[1];
+  if (mode == SynthesisMode::kNatural) {
+    if (InsideWithMargin(range, free_eye[0], free_eye[1], margin,
+                         s.natural.width_full_deg)) {
+      free_eye[2] = 2.0;
+    } else {
+      free_eye[2] = 1.0;
+      free_eye[3] = s.natural.width_full_deg;
+      free_eye[4] = s.settled_width_deg;
+    }
+  } else {
+    free_eye[2] =
+        InsideWithMargin(range, free_eye[0], free_eye[1], margin, 0.0) ? 2.0
+                                                                       : 0.0;
+  }
 }
 
 // The fixational offset (microsaccades, drift, and the handover of the
@@ -969,17 +1033,11 @@ absl::StatusOr<ShiftPlan> PlanShift(const GazeScript& script, size_t k,
   return s;
 }
 
-// Where the previous frame of a run landed (hints only: see
-// sorted_lookup.h).
-struct ScriptCursor {
-  size_t shift = 0;
-  BlinkCursor blinks;
-};
-
 // The frame at clip time t, index left for the caller; the eyelid's
 // closure only if `lids` (EvaluateScriptFrames fills it per run).
 inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
-                           Frame* f, ScriptCursor* cursor, bool lids = true) {
+                           Frame* f, internal::ScriptCursor* cursor,
+                           bool lids = true) {
   f->time_s = t;
   bool per_eye = false;  // Set by the targets in space.
   const std::ptrdiff_t k = internal::LastAtOrBefore(
@@ -1001,19 +1059,30 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
     const ShiftPlan& s = plan.shifts[cursor->shift];
     const bool clamp_eyes =
         plan.space.enabled && plan.script.mode != SynthesisMode::kPaper;
+    const bool micro = plan.script.life.microsaccades;
+    FixationalOffset o;
+    if (micro) {
+      o = FixationalOffsetAt(plan.script.seed, s, static_cast<size_t>(k),
+                             t - s.onset_s);
+    }
     double free_eye[5];
     if (clamp_eyes) {
+      // Each eye's limit sees the fixational offset too: it widens the
+      // margin within which the limit is skipped.
       free_eye[2] = plan.space.shifts[cursor->shift].max_correction_deg;
+      if (micro) free_eye[2] += std::fabs(o.p[0]) + std::fabs(o.p[1]);
     }
-    EvaluateShift(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s, f,
-                  clamp_eyes ? free_eye : nullptr);
-    if (plan.script.life.microsaccades) {
-      const FixationalOffset o = FixationalOffsetAt(
-          plan.script.seed, s, static_cast<size_t>(k), t - s.onset_s);
+    EvaluateSettling(s, plan.script.mode, plan.oculomotor_range,
+                     t - s.onset_s, f, clamp_eyes ? free_eye : nullptr);
+    if (micro) {
       f->eye_yaw_deg += o.p[0];
       f->eye_pitch_deg += o.p[1];
       f->gaze_yaw_deg = f->head_yaw_deg + f->eye_yaw_deg + 0.0;
       f->gaze_pitch_deg = f->head_pitch_deg + f->eye_pitch_deg + 0.0;
+      if (clamp_eyes) {
+        free_eye[0] += o.p[0];
+        free_eye[1] += o.p[1];
+      }
     }
     f->target_index = static_cast<uint32_t>(k);
     f->target_yaw_deg = s.target.yaw_deg + 0.0;
@@ -1194,6 +1263,7 @@ absl::Status AppendScriptShift(const ModelTables& tables,
   if (!target.path.empty()) {
     AttachPursuit(script, k, midpoint, &*shift);
   }
+  SettleShift(script.mode, plan->oculomotor_range, &*shift);
   plan->shifts.push_back(*std::move(shift));
   if (plan->space.enabled) {
     PlanSpace(script.mode, plan->oculomotor_range, k, plan);
@@ -1301,6 +1371,17 @@ Frame EvaluateScriptFrame(const ScriptPlanData& plan, uint32_t index) {
   EvaluateScript(plan, static_cast<double>(index) / plan.script.fps, &f,
                  &cursor);
   return f;
+}
+
+void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
+                          absl::Span<Frame> out, ScriptCursor* cursor) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    Frame& f = out[i];
+    f = Frame();
+    f.index = first + static_cast<uint32_t>(i);
+    EvaluateScript(plan, static_cast<double>(f.index) / plan.script.fps, &f,
+                   cursor);
+  }
 }
 
 void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,

@@ -554,6 +554,10 @@ void ApplySpace(const SpacePlan& plan, const SpaceShift& s, double tau,
     target_yaw = v[4];
     target_pitch = v[5];
     distance = v[6];
+  } else if (!s.point && !s.previous_point && !s.residual) {
+    // Both targets at infinity: Corrections' blends of zeros, +0 exactly.
+    for (int i = 0; i < 4; ++i) c[i] = 0.0;
+    target_yaw = target_pitch = distance = 0.0;  // Unused without a point.
   } else {
     Fixation fx;
     Corrections(plan, s, tau, f->head_yaw_deg, f->head_pitch_deg, c, &fx);

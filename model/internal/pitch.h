@@ -66,6 +66,13 @@ void SoftLimitToOculomotorRange(const OculomotorRange& range, double width_deg,
 bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
                          double yaw_deg, double pitch_deg);
 
+// OculomotorRadius(range, yaw, pitch) + margin_deg / min(yaw_deg, pitch_deg)
+// < 1 - width_deg / range.yaw_deg, to the bit as written: whether an eye
+// within margin_deg (|yaw| + |pitch|) of this direction stays inside the
+// band's inner edge (width 0: inside the range).
+bool InsideWithMargin(const OculomotorRange& range, double yaw_deg,
+                      double pitch_deg, double margin_deg, double width_deg);
+
 }  // namespace headeye
 
 #endif  // HEADEYE_MODEL_INTERNAL_PITCH_H_

@@ -177,6 +177,16 @@ struct ShiftPlan {
   // A path target's pursuit (pursuit.h), added to the desired gaze and the
   // head; null for a fixed target.
   std::shared_ptr<const internal::PursuitPlan> pursuit;
+  // From settled_s (seconds from onset) on every part of the shift has
+  // ended, so what EvaluateShift gives is the same at any later time: its
+  // head, eye, gaze and phases in `settled`, the eye's demand before the
+  // range's limit (yaw, pitch) and, in NATURAL, the soft limit's width
+  // there. Frames past it copy them: most of a script's frames are
+  // fixations. Infinity for a path target, which never settles.
+  double settled_s = std::numeric_limits<double>::infinity();
+  Frame settled;
+  double settled_demand_deg[2] = {0.0, 0.0};
+  double settled_width_deg = 0.0;
 };
 
 namespace internal {
@@ -233,6 +243,21 @@ Frame EvaluateScriptFrame(const ScriptPlanData& plan, uint32_t index);
 // first + out.size() <= plan.frame_count.
 void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
                           absl::Span<Frame> out);
+
+// Where the previous frame evaluated landed (hints only, checked before
+// use: see sorted_lookup.h). Its blink slots cache values of the plan as it
+// was: clear them (ResetCache) whenever the plan grows.
+struct ScriptCursor {
+  size_t shift = 0;
+  BlinkCursor blinks;
+  void ResetCache() { blinks.slots[0] = blinks.slots[1] = {}; }
+};
+
+// The same frames, for a caller that comes back for the next few frames
+// again and again (a live session's tick): `cursor` carries the lookups
+// over from one call to the next, so each costs O(1) instead of a search.
+void EvaluateScriptFrames(const ScriptPlanData& plan, uint32_t first,
+                          absl::Span<Frame> out, ScriptCursor* cursor);
 
 }  // namespace internal
 }  // namespace headeye

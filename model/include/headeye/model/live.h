@@ -92,6 +92,7 @@ class LiveClip {
   Frame EvaluateFrame(uint32_t index) const;
 
  private:
+  friend class LiveSession;  // Evaluates with a cursor kept per character.
   explicit LiveClip(std::unique_ptr<internal::LiveClipImpl> impl);
   std::unique_ptr<internal::LiveClipImpl> impl_;
 };
