@@ -189,9 +189,19 @@ struct LiveSession::Impl {
     double start_s = 0.0;
     LiveClip clip;
     uint32_t next = 0;  // Frames taken.
-    // Each tick takes the next frame or two: the lookups carry over.
+    // The clip's, kept here for the walk over every character each tick.
+    double fps = 0.0;
+    uint32_t frame_count = 0;
+    // Each tick takes the next frame or two: the lookups carry over, and
+    // frames are evaluated kAhead at a time (the plan's cache lines are
+    // then fetched once for several ticks). Frames [ahead_first,
+    // ahead_first + ahead.size()) are the clip's as it is: a new target
+    // clears them (it may change the frames from its onset on).
     internal::ScriptCursor cursor;
+    std::vector<Frame> ahead;
+    uint32_t ahead_first = 0;
   };
+  static constexpr uint32_t kAhead = 8;
   // Sorted by id (the order frames are taken in): a tick walks them all,
   // which a contiguous array does fastest; adding and removing are rare.
   std::vector<Character> characters;
@@ -210,8 +220,8 @@ struct LiveSession::Impl {
   // One past the last frame of `c` due at `clock`: frame i is due once
   // start_s + i / fps <= clock (i / fps is frame i's time_s, to the bit).
   static uint32_t DueEnd(const Character& c, double clock) {
-    const double fps = c.clip.fps();
-    const uint32_t n = c.clip.frame_count();
+    const double fps = c.fps;
+    const uint32_t n = c.frame_count;
     if (!(c.start_s <= clock)) return c.next;
     const auto due = [&](uint32_t i) {
       return c.start_s + static_cast<double>(i) / fps <= clock;
@@ -282,6 +292,8 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
       return Renamed(clip.status(), "", absl::StrCat(at, ".script"), a.id);
     }
     s.targets += a.script.targets.size();
+    const double fps = clip->fps();
+    const uint32_t frame_count = clip->frame_count();
     const auto at_id = std::lower_bound(
         s.characters.begin(), s.characters.end(), a.id,
         [](const Impl::Character& c, uint32_t key) { return c.id < key; });
@@ -290,7 +302,11 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
                                         .start_s = a.start_s,
                                         .clip = *std::move(clip),
                                         .next = 0,
-                                        .cursor = {}});
+                                        .fps = fps,
+                                        .frame_count = frame_count,
+                                        .cursor = {},
+                                        .ahead = {},
+                                        .ahead_first = 0});
   }
   for (size_t i = 0; i < input.events.size(); ++i) {
     const LiveEvent& e = input.events[i];
@@ -330,6 +346,7 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
                      absl::StrCat(at, ".target"), e.id);
     }
     c.cursor.ResetCache();
+    c.ahead.clear();
     ++s.targets;
   }
   for (size_t i = 0; i < input.remove.size(); ++i) {
@@ -379,10 +396,25 @@ size_t LiveSession::TakeDue(
     const uint32_t end = Impl::DueEnd(c, s.clock_s);
     if (end > c.next) {
       const uint32_t count = end - c.next;
-      if (s.scratch.size() < count) s.scratch.resize(count);
-      const absl::Span<Frame> frames(s.scratch.data(), count);
-      internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next, frames,
-                                     &c.cursor);
+      absl::Span<const Frame> frames;
+      if (c.next >= c.ahead_first &&
+          end - c.ahead_first <= static_cast<uint32_t>(c.ahead.size())) {
+        frames = absl::MakeConstSpan(c.ahead).subspan(c.next - c.ahead_first,
+                                                      count);
+      } else if (count >= Impl::kAhead) {
+        // A long step: straight into the scratch buffer.
+        if (s.scratch.size() < count) s.scratch.resize(count);
+        const absl::Span<Frame> out(s.scratch.data(), count);
+        internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next, out,
+                                       &c.cursor);
+        frames = out;
+      } else {
+        c.ahead.resize(std::min(Impl::kAhead, c.frame_count - c.next));
+        c.ahead_first = c.next;
+        internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next,
+                                       absl::MakeSpan(c.ahead), &c.cursor);
+        frames = absl::MakeConstSpan(c.ahead).first(count);
+      }
       visit(c.id, frames);
       c.next = end;
       total += count;

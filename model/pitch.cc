@@ -55,55 +55,22 @@ void SoftLimitToOculomotorRange(const OculomotorRange& range, double width_deg,
   *pitch_deg *= scale;
 }
 
-namespace {
+namespace pitch_internal {
 
-// The radius tests below run on every frame near a point target. Scaled by
-// yaw_deg * pitch_deg and squared they need no division and no square root;
-// that form decides unless it is within kAmbiguity (relative) of the
-// boundary, far above its rounding (a few ulp), where the expression as
-// written decides. So the result is the written expression's, bit for bit.
-constexpr double kAmbiguity = 1e-9;
-
-// -1 where the normalised radius is clearly below the boundary, +1 clearly
-// above, 0 too close to tell; `bound_scaled` is the boundary times Y P, the
-// radius's scale too (so kAmbiguity * Y P is far above both one's rounding).
-inline int CompareScaled(const OculomotorRange& range, double yaw_deg,
-                         double pitch_deg, double bound_scaled) {
-  const double a = yaw_deg * range.pitch_deg;
-  const double b = pitch_deg * range.yaw_deg;
-  const double q = a * a + b * b;
-  const double tolerance = kAmbiguity * range.yaw_deg * range.pitch_deg;
-  const double lo = bound_scaled - tolerance;
-  const double hi = bound_scaled + tolerance;
-  if (lo > 0.0 && q < lo * lo) return -1;
-  if (hi < 0.0 || q > hi * hi) return 1;
-  return 0;
-}
-
-}  // namespace
-
-bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
-                         double yaw_deg, double pitch_deg) {
-  if (pitch_deg == 0.0) {
-    return std::fabs(yaw_deg) <= range.yaw_deg - width_deg;
-  }
-  const int c = CompareScaled(range, yaw_deg, pitch_deg,
-                              (range.yaw_deg - width_deg) * range.pitch_deg);
-  if (c != 0) return c < 0;
+bool InsideSoftLimitBandExact(const OculomotorRange& range, double width_deg,
+                              double yaw_deg, double pitch_deg) {
   return OculomotorRadius(range, yaw_deg, pitch_deg) <=
          1.0 - width_deg / range.yaw_deg;
 }
 
-bool InsideWithMargin(const OculomotorRange& range, double yaw_deg,
-                      double pitch_deg, double margin_deg, double width_deg) {
-  const int c = CompareScaled(
-      range, yaw_deg, pitch_deg,
-      (range.yaw_deg - width_deg) * range.pitch_deg -
-          margin_deg * std::max(range.yaw_deg, range.pitch_deg));
-  if (c != 0) return c < 0;
+bool InsideWithMarginExact(const OculomotorRange& range, double yaw_deg,
+                           double pitch_deg, double margin_deg,
+                           double width_deg) {
   return OculomotorRadius(range, yaw_deg, pitch_deg) +
              margin_deg / std::min(range.yaw_deg, range.pitch_deg) <
          1.0 - width_deg / range.yaw_deg;
 }
+
+}  // namespace pitch_internal
 
 }  // namespace headeye

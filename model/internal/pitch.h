@@ -9,6 +9,9 @@
 #ifndef HEADEYE_MODEL_INTERNAL_PITCH_H_
 #define HEADEYE_MODEL_INTERNAL_PITCH_H_
 
+#include <algorithm>
+#include <cmath>
+
 #include "headeye/model/limits.h"
 #include "headeye/model/tables.h"
 
@@ -60,18 +63,69 @@ void ClampToOculomotorRange(const OculomotorRange& range, double* yaw_deg,
 void SoftLimitToOculomotorRange(const OculomotorRange& range, double width_deg,
                                 double* yaw_deg, double* pitch_deg);
 
+namespace pitch_internal {
+
+// The expressions the two tests below stand for, evaluated as written.
+bool InsideSoftLimitBandExact(const OculomotorRange& range, double width_deg,
+                              double yaw_deg, double pitch_deg);
+bool InsideWithMarginExact(const OculomotorRange& range, double yaw_deg,
+                           double pitch_deg, double margin_deg,
+                           double width_deg);
+
+// The tests run on every frame near a point target. Scaled by
+// yaw_deg * pitch_deg and squared they need no division and no square
+// root; that form decides unless it is within kAmbiguity (relative to the
+// radius's scale) of the boundary, far above its rounding and the
+// expression's (a few ulp), where the expression as written decides. So
+// the result is the written expression's, bit for bit. Returns -1 where the
+// normalised radius is clearly below the boundary (`bound_scaled` is the
+// boundary times Y P), +1 clearly above, 0 too close to tell.
+inline constexpr double kAmbiguity = 1e-9;
+inline int CompareScaled(const OculomotorRange& range, double yaw_deg,
+                         double pitch_deg, double bound_scaled) {
+  const double a = yaw_deg * range.pitch_deg;
+  const double b = pitch_deg * range.yaw_deg;
+  const double q = a * a + b * b;
+  const double tolerance = kAmbiguity * range.yaw_deg * range.pitch_deg;
+  const double lo = bound_scaled - tolerance;
+  const double hi = bound_scaled + tolerance;
+  if (lo > 0.0 && q < lo * lo) return -1;
+  if (hi < 0.0 || q > hi * hi) return 1;
+  return 0;
+}
+
+}  // namespace pitch_internal
+
 // True where SoftLimitToOculomotorRange leaves the direction unchanged: the
 // band's inside edge, |yaw| <= yaw_deg - width_deg for pitch 0 (as the
 // single shift tests it), else OculomotorRadius <= 1 - width_deg / yaw_deg.
-bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
-                         double yaw_deg, double pitch_deg);
+inline bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
+                                double yaw_deg, double pitch_deg) {
+  if (pitch_deg == 0.0) {
+    return std::fabs(yaw_deg) <= range.yaw_deg - width_deg;
+  }
+  const int c = pitch_internal::CompareScaled(
+      range, yaw_deg, pitch_deg, (range.yaw_deg - width_deg) * range.pitch_deg);
+  if (c != 0) return c < 0;
+  return pitch_internal::InsideSoftLimitBandExact(range, width_deg, yaw_deg,
+                                                  pitch_deg);
+}
 
 // OculomotorRadius(range, yaw, pitch) + margin_deg / min(yaw_deg, pitch_deg)
 // < 1 - width_deg / range.yaw_deg, to the bit as written: whether an eye
 // within margin_deg (|yaw| + |pitch|) of this direction stays inside the
 // band's inner edge (width 0: inside the range).
-bool InsideWithMargin(const OculomotorRange& range, double yaw_deg,
-                      double pitch_deg, double margin_deg, double width_deg);
+inline bool InsideWithMargin(const OculomotorRange& range, double yaw_deg,
+                             double pitch_deg, double margin_deg,
+                             double width_deg) {
+  const int c = pitch_internal::CompareScaled(
+      range, yaw_deg, pitch_deg,
+      (range.yaw_deg - width_deg) * range.pitch_deg -
+          margin_deg * std::max(range.yaw_deg, range.pitch_deg));
+  if (c != 0) return c < 0;
+  return pitch_internal::InsideWithMarginExact(range, yaw_deg, pitch_deg,
+                                               margin_deg, width_deg);
+}
 
 }  // namespace headeye
 
