@@ -114,6 +114,9 @@ struct CliOptions {
   // otherwise; on synth, the shift becomes the one-target script, which
   // alone carries life on the wire).
   bool life = false;
+  // synth --target-position "X,Y,Z" as typed (SynthOptionsFrom parses it):
+  // the target as a point, metres in the body frame, instead of --angle.
+  std::optional<std::string> target_position;
   // Whether --mode and --start-frame were given (a script has its own).
   bool mode_given = false;
   bool start_frame_given = false;

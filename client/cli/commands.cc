@@ -69,15 +69,18 @@ std::vector<const char*> WithOutput(std::vector<const char*> flags) {
 const std::vector<Command>& Commands() {
   static const auto* const kCommands = new std::vector<Command>{
       {"synth",
-       "--angle DEG --display-time S --fps HZ [--mode M] [--blinks]\n"
-       "[--life] [--seed N] [--start-frame K] [--format F] [--out FILE]\n"
-       "[--all-channels] [--rig R] [--neck-share S] [--arkit-*-deg D]",
+       "(--angle DEG | --target-position X,Y,Z) --display-time S --fps HZ\n"
+       "[--mode M] [--blinks] [--life] [--seed N] [--start-frame K]\n"
+       "[--format F] [--out FILE] [--all-channels] [--rig R]\n"
+       "[--neck-share S] [--arkit-*-deg D]",
        "write one gaze shift's frames (glb and vrma need --out); --blinks and\n"
-       "--life make it the one-target script with blinks or NATURAL's life\n"
-       "(and the script's columns)",
-       WithBackEnd(
-           WithOutput({"--angle", "--display-time", "--fps", "--mode",
-                       "--start-frame", "--blinks", "--life", "--seed"})),
+       "--life make it the one-target script with blinks or NATURAL's life,\n"
+       "--target-position the one-target script looking at a point (metres,\n"
+       "body frame), each eye fixating it (and the script's columns)",
+       WithBackEnd(WithOutput({"--angle", "--target-position",
+                               "--display-time", "--fps", "--mode",
+                               "--start-frame", "--blinks", "--life",
+                               "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
        }},

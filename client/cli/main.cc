@@ -118,6 +118,12 @@ ABSL_FLAG(bool, life, false,
           "drift, lids following the gaze, the blink's eye dip, corrective "
           "saccades, variability), seeded by --seed; synth then writes the "
           "one-target script. Needs --mode natural (or a NATURAL script).");
+ABSL_FLAG(std::optional<std::string>, target_position, std::nullopt,
+          "synth: the target as a point instead of --angle, X,Y,Z in metres "
+          "in the character's body frame (from the head's pivot: +X the "
+          "character's left, +Y up, +Z the face's direction at rest), e.g. "
+          "0.2,0.1,0.4; synth then writes the one-target script looking at "
+          "it, each eye fixating the point (and the script's columns).");
 ABSL_FLAG(std::string, script, "",
           "plot: draw the gaze script in this file (proto3 JSON of "
           "headeye.v1.GazeScript, - for standard input) instead of one "
@@ -488,6 +494,7 @@ int main(int argc, char** argv) {
       command->positional == 1 ? (*positional)[1] : absl::GetFlag(FLAGS_script);
   if (absl::GetFlag(FLAGS_blinks)) options.blinks = true;
   options.life = absl::GetFlag(FLAGS_life);
+  options.target_position = absl::GetFlag(FLAGS_target_position);
   if (const std::optional<std::string> seed = absl::GetFlag(FLAGS_seed)) {
     uint64_t value = 0;
     if (!absl::SimpleAtoi(*seed, &value)) {

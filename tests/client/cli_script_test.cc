@@ -121,6 +121,34 @@ TEST(CliScriptBadInputTest, OutOfRangeFieldsNameTheJsonPath) {
   EXPECT_EQ(r.stdout_text, "");
 }
 
+// synth --target-position: each bad value is one line naming the flag and
+// what it takes, exit 2, nothing on stdout.
+TEST(CliScriptBadInputTest, TargetPositionRefusalsNameTheFlag) {
+  struct Case {
+    std::vector<std::string> flags;
+    const char* says;
+  };
+  const Case cases[] = {
+      {{"--target-position=0.1,0.2"}, "three finite numbers X,Y,Z"},
+      {{"--target-position=a,b,c"}, "three finite numbers X,Y,Z"},
+      {{"--target-position=0,nan,1"}, "three finite numbers X,Y,Z"},
+      {{"--target-position=0,0.1,0.1"}, "at least 0.15 metres"},
+      {{"--target-position=0,0,-1"}, "yaw [-90, 90]"},
+      {{"--target-position=0,0,1", "--angle=5"}, "not both"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"synth", "--local", "--display-time=1",
+                                     "--fps=30"};
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    const SubprocessResult r = RunHeadeye(args);
+    EXPECT_EQ(r.exit_code, 2) << r.Describe();
+    ASSERT_EQ(SplitLines(r.stderr_text).size(), 1u) << r.stderr_text;
+    EXPECT_THAT(r.stderr_text, HasSubstr("--target-position: "));
+    EXPECT_THAT(r.stderr_text, HasSubstr(c.says));
+    EXPECT_EQ(r.stdout_text, "");
+  }
+}
+
 TEST(CliScriptBadInputTest, MalformedJsonAndMissingFilesAreReported) {
   testing::TempDir dir;
   const std::string path = dir.File("broken.json");
@@ -269,6 +297,31 @@ TEST(CliScriptTest, LifeTurnsEverySwitchOn) {
   EXPECT_FALSE(refused.ok());
   EXPECT_NE(refused.stderr_text.find("life"), std::string::npos)
       << refused.Describe();
+}
+
+// synth --target-position is the one-target script looking at the point:
+// the same bytes as `script` of that JSON, with the eyes converging on it.
+TEST(CliScriptTest, SynthTargetPositionIsTheOneTargetPointScript) {
+  testing::TempDir dir;
+  const std::string file = dir.File("point.json");
+  ASSERT_TRUE(testing::WriteFile(file, R"({"fps": 60,
+      "mode": "SYNTHESIS_MODE_NATURAL", "targets": [{"display_time_s": 2,
+      "position": {"x_m": 0.12, "y_m": 0.05, "z_m": 0.4}}]})"));
+  const SubprocessResult script = RunHeadeye({"script", file, "--local"});
+  ASSERT_TRUE(script.ok()) << script.Describe();
+  const SubprocessResult synth = RunHeadeye(
+      {"synth", "--local", "--target-position=0.12,0.05,0.4",
+       "--display-time=2", "--fps=60", "--mode=natural"});
+  ASSERT_TRUE(synth.ok()) << synth.Describe();
+  EXPECT_EQ(synth.stdout_text, script.stdout_text);
+  const Csv csv = ParseCsv(synth.stdout_text);
+  ASSERT_FALSE(csv.rows.empty());
+  const size_t last = csv.rows.size() - 1;
+  // At 0.4 m the eyes converge: the left eye (+X side) turns right of the
+  // right eye's line, by several degrees.
+  EXPECT_GT(csv.At(last, "right_eye_yaw_deg") - csv.At(last, "left_eye_yaw_deg"),
+            5.0);
+  EXPECT_NEAR(csv.At(last, "fixation_distance_m"), 0.33, 0.05);
 }
 
 TEST(CliScriptTest, NpcExampleLidsCloseWithItsLargeShifts) {
