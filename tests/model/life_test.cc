@@ -389,6 +389,33 @@ TEST(LifeMicrosaccadeTest, ContinuousAcrossOnsetsAndMicrosaccades) {
   }
 }
 
+// A point target's eyes carry the fixational motion too: each eye moves by
+// the same microsaccades and drift as the cyclopean eye (the vergence
+// between them stays), where an angle target's do.
+TEST(LifeMicrosaccadeTest, PointTargetsEyesMoveDuringTheFixation) {
+  GazeScript s = Natural({{.onset_s = 0.2,
+                           .display_time_s = 10.0,
+                           .position = Vec3{0.3, 0.1, 1.5}}},
+                         60.0);
+  s.life.microsaccades = true;
+  s.seed = 5;
+  const ScriptPlanData plan = ScriptDataOf(s);
+  double lo = kInf, hi = -kInf, vergence_lo = kInf, vergence_hi = -kInf;
+  for (uint32_t i = 180; i < plan.frame_count; ++i) {
+    const Frame f = internal::EvaluateScriptFrame(plan, i);
+    lo = std::min(lo, f.left_eye_yaw_deg);
+    hi = std::max(hi, f.left_eye_yaw_deg);
+    const double vergence = f.left_eye_yaw_deg - f.right_eye_yaw_deg;
+    vergence_lo = std::min(vergence_lo, vergence);
+    vergence_hi = std::max(vergence_hi, vergence);
+    ASSERT_NEAR(f.eye_yaw_deg,
+                (f.left_eye_yaw_deg + f.right_eye_yaw_deg) / 2, 1e-12);
+  }
+  EXPECT_GT(hi - lo, 0.1);
+  EXPECT_LT(hi - lo, 3.0);
+  EXPECT_LT(vergence_hi - vergence_lo, 1e-9);
+}
+
 // --- 5.9 corrective saccades
 // --------------------------------------------------------------
 
