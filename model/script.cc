@@ -1127,9 +1127,10 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
 void AttachPursuit(const GazeScript& script, size_t k, const Vec3& midpoint,
                    ShiftPlan* s) {
   const GazeTarget& t = script.targets[k];
-  const double horizon = k + 1 < script.targets.size()
-                             ? script.targets[k + 1].onset_s - t.onset_s
-                         : script.end_time_s > 0
+  // Planned as if no target followed (a later onset cuts the shift's frames,
+  // not its plan), so that a live clip, which does not know the next onset,
+  // plans it the same.
+  const double horizon = script.end_time_s > 0
                              ? script.end_time_s - t.onset_s
                              : t.path.back().time_s + internal::kPursuitSettleS;
   const double share[2] = {s->head_share, s->head_share_pitch};

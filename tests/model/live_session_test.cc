@@ -3,9 +3,10 @@
 //
 // LiveSession (live.h, behaviour-spec section 6): the error rows first,
 // each after frames were taken, which must stay the script's; then random
-// sessions (characters with their own start, fps, mode and blinks, added
-// and removed mid-way, an id used again, targets split at random over the
-// inputs) whose every character's frames must be, bit for bit, the frames
+// sessions (characters with their own start, fps, mode and blinks, NATURAL
+// ones with every life switch, targets at infinity, points and paths,
+// added and removed mid-way, an id used again, targets split at random over
+// the inputs) whose every character's frames must be, bit for bit, the frames
 // of Clip::Make on the script it amounts to, each frame taken exactly when
 // the clock reached it, never ahead; and ten thousand characters at once.
 
@@ -255,6 +256,16 @@ void RunRandomSession(uint64_t seed) {
                fpss[static_cast<int>(r.Uniform(0, 4))]);
     p.script.seed = seed * 100 + c;
     p.script.start.head_yaw_deg = r.Uniform(-30, 30);
+    const bool natural = p.script.mode == SynthesisMode::kNatural;
+    // NATURAL with every life switch and its own blink rate, half the time.
+    if (natural && r.Uniform(0, 1) < 0.5) {
+      p.script.life = {.microsaccades = true,
+                       .lids_follow_gaze = true,
+                       .blink_eye_dip = true,
+                       .corrective_saccades = true,
+                       .variability = true};
+      p.script.blink_rate_per_min = r.Uniform(5, 40);
+    }
     double onset = r.Uniform(0, 0.5);
     const int own = static_cast<int>(r.Uniform(0, 3));
     const int events = 3 + static_cast<int>(r.Uniform(0, 12));
@@ -262,6 +273,21 @@ void RunRandomSession(uint64_t seed) {
       GazeTarget t{onset, r.Uniform(-80, 80),
                    r.Uniform(0, 1) < 0.5 ? 0.0 : r.Uniform(-40, 40),
                    r.Uniform(0, 1) < 0.5 ? 0.0 : r.Uniform(0.5, 2.0)};
+      // Some targets are points in space, and in NATURAL some walk.
+      const double kind = r.Uniform(0, 1);
+      if (kind < 0.25) {
+        const double yaw = t.yaw_deg * 0.01;
+        const double distance = r.Uniform(0.3, 4.0);
+        t.position = Vec3{distance * std::sin(yaw), r.Uniform(-0.3, 0.5),
+                          0.09 + distance * std::cos(yaw)};
+        t.yaw_deg = t.pitch_deg = 0.0;
+      } else if (natural && kind < 0.35) {
+        const double depth = r.Uniform(1.0, 3.0);
+        t.path = {{.time_s = 0.0, .position = Vec3{-depth, 0.1, depth}},
+                  {.time_s = r.Uniform(0.5, 2.0),
+                   .position = Vec3{depth, 0.1, depth}}};
+        t.yaw_deg = t.pitch_deg = 0.0;
+      }
       (k < own ? p.script.targets : p.events).push_back(t);
       onset += r.Uniform(0.02, 1.5);
     }
