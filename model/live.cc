@@ -189,9 +189,19 @@ struct LiveSession::Impl {
     double start_s = 0.0;
     LiveClip clip;
     uint32_t next = 0;  // Frames taken.
-    // The clip's, kept here for the walk over every character each tick.
+    // The clip's, kept here for the walk over every character each tick,
+    // and the session times of frames next and next + 1 (start_s + i /
+    // fps, as DueEnd compares them), so a tick's usual case (one frame
+    // due, or none) costs two comparisons.
     double fps = 0.0;
     uint32_t frame_count = 0;
+    double next_due_s = 0.0;
+    double after_due_s = 0.0;
+    void SetNext(uint32_t i) {
+      next = i;
+      next_due_s = start_s + static_cast<double>(i) / fps;
+      after_due_s = start_s + static_cast<double>(i + 1) / fps;
+    }
     // Each tick takes the next frame or two: the lookups carry over, and
     // frames are evaluated kAhead at a time (the plan's cache lines are
     // then fetched once for several ticks). Frames [ahead_first,
@@ -222,6 +232,8 @@ struct LiveSession::Impl {
   static uint32_t DueEnd(const Character& c, double clock) {
     const double fps = c.fps;
     const uint32_t n = c.frame_count;
+    if (c.next >= n || !(c.next_due_s <= clock)) return c.next;
+    if (c.next + 1 == n || !(c.after_due_s <= clock)) return c.next + 1;
     if (!(c.start_s <= clock)) return c.next;
     const auto due = [&](uint32_t i) {
       return c.start_s + static_cast<double>(i) / fps <= clock;
@@ -297,16 +309,19 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
     const auto at_id = std::lower_bound(
         s.characters.begin(), s.characters.end(), a.id,
         [](const Impl::Character& c, uint32_t key) { return c.id < key; });
-    s.characters.insert(at_id,
+    const auto added = s.characters.insert(at_id,
                         Impl::Character{.id = a.id,
                                         .start_s = a.start_s,
                                         .clip = *std::move(clip),
                                         .next = 0,
                                         .fps = fps,
                                         .frame_count = frame_count,
+                                        .next_due_s = 0.0,
+                                        .after_due_s = 0.0,
                                         .cursor = {},
                                         .ahead = {},
                                         .ahead_first = 0});
+    added->SetNext(0);
   }
   for (size_t i = 0; i < input.events.size(); ++i) {
     const LiveEvent& e = input.events[i];
@@ -416,7 +431,7 @@ size_t LiveSession::TakeDue(
         frames = absl::MakeConstSpan(c.ahead).first(count);
       }
       visit(c.id, frames);
-      c.next = end;
+      c.SetNext(end);
       total += count;
     }
     // Behaviour-spec 6.3: a character ends at its clip's end.

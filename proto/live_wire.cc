@@ -90,9 +90,57 @@ void CharacterFramesToProto(uint32_t id, absl::Span<const Frame> frames,
   for (const Frame& f : frames) FrameToProto(f, c->add_frames());
 }
 
+namespace {
+
+// A length-delimited field's body written at `body` = start + 3 (tag and a
+// two-byte length before it) ending at `end`: its length put in, the body
+// moved back a byte when the length fits one. Returns the field's end.
+char* CloseField(char* start, char* end) {
+  char* const body = start + 3;
+  const size_t length = static_cast<size_t>(end - body);
+  if (length < 0x80) {
+    start[1] = static_cast<char>(length);
+    std::memmove(start + 2, body, length);
+    return end - 1;
+  }
+  start[1] = static_cast<char>(length | 0x80);
+  start[2] = static_cast<char>(length >> 7);
+  return end;
+}
+
+char* PutVarintAt(uint64_t value, char* p) {
+  while (value >= 0x80) {
+    *p++ = static_cast<char>(value | 0x80);
+    value >>= 7;
+  }
+  *p++ = static_cast<char>(value);
+  return p;
+}
+
+}  // namespace
+
 void LiveOutputEncoder::Add(uint32_t id, absl::Span<const Frame> frames) {
-  // CharacterFrames: id (left out when 0, as proto3 does), then each frame
-  // as a length-delimited field 2.
+  // CharacterFrames (field 1 of LiveOutput): id (left out when 0, as proto3
+  // does), then each frame as a length-delimited field 2, written in place
+  // with two-byte lengths while they fit (below 16384 bytes).
+  const size_t most = 3 + 6 + frames.size() * (3 + kMaxFrameBytes);
+  if (most - 3 < 16384) {
+    const size_t at = bytes_.size();
+    bytes_.resize(at + most);
+    char* const start = bytes_.data() + at;
+    start[0] = static_cast<char>((1 << 3) | kWireLength);
+    char* p = start + 3;
+    if (id != 0) {
+      *p++ = static_cast<char>((1 << 3) | kWireVarint);
+      p = PutVarintAt(id, p);
+    }
+    for (const Frame& f : frames) {
+      p[0] = static_cast<char>((2 << 3) | kWireLength);
+      p = CloseField(p, p + 3 + EncodeFrame(f, p + 3));
+    }
+    bytes_.resize(static_cast<size_t>(CloseField(start, p) - bytes_.data()));
+    return;
+  }
   character_.clear();
   if (id != 0) {
     PutTag(1, kWireVarint, &character_);

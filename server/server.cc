@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
@@ -296,6 +297,12 @@ class HeadEyeServer::AcceptLoop {
         const int fd =
             accept4(fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
         if (fd >= 0) {
+          // gRPC's own listener turns Nagle off on what it accepts; a
+          // connection handed over does not get that, and with Nagle a
+          // small answer (a stream's frames, a Live tick's output) waits
+          // for the client's delayed ACK, 40 ms on Linux.
+          const int one = 1;
+          setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
           grpc::experimental::ExternalConnectionAcceptor::
               NewConnectionParameters connection;
           connection.listener_fd = fd_;

@@ -54,7 +54,9 @@ TEST(LiveOutputEncoderTest, BytesEqualProtobufs) {
         {0, {Frame()}},
         {7, {Busy(0, 12.5), Busy(1, -80.25), Frame()}},
         {4294967295u, {Busy(3600000, 1e-9)}},
-        {300, {}}};
+        {300, {}},
+        // Past two-byte lengths: the encoder's other path.
+        {9, std::vector<Frame>(120, Busy(5, 3.0))}};
     for (const auto& [id, frames] : characters) {
       encoder.Add(id, frames);
       CharacterFramesToProto(id, frames, &proto);

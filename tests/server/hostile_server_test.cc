@@ -7,7 +7,13 @@
 // still served, then refused), and TLS certificates rotated without a
 // restart.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -30,6 +36,7 @@ namespace {
 
 using grpc::health::v1::HealthCheckResponse;
 using std::chrono::milliseconds;
+using std::chrono::seconds;
 using ::testing::HasSubstr;
 
 int OpenDescriptors(pid_t pid) {
@@ -69,6 +76,66 @@ grpc::Status PlanOnNewConnection(const ServerProcess& server,
   context.set_deadline(In(deadline));
   v1::GazePlan plan;
   return stub->Plan(&context, MakeRequest(20, 1, 60), &plan);
+}
+
+// Every connection the server's accept loop hands to gRPC has Nagle off, as
+// gRPC's own listener would have it: read from the server process's socket
+// itself (pidfd_getfd), the one whose peer is this test's connection.
+TEST(HostileServerTest, AcceptedConnectionsHaveNagleOff) {
+  ServerProcess server;
+  ASSERT_TRUE(server.Start());
+  const int client = socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(client, 0);
+  sockaddr_in to = {};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<uint16_t>(server.port()));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(client, reinterpret_cast<sockaddr*>(&to), sizeof(to)), 0);
+  sockaddr_in mine = {};
+  socklen_t length = sizeof(mine);
+  ASSERT_EQ(getsockname(client, reinterpret_cast<sockaddr*>(&mine), &length),
+            0);
+  const pid_t pid = server.process().pid();
+  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  if (pidfd < 0) {
+    close(client);
+    GTEST_SKIP() << "pidfd_open: " << strerror(errno);
+  }
+  int found = -1;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(5);
+  while (found < 0 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& entry : std::filesystem::directory_iterator(
+             "/proc/" + std::to_string(pid) + "/fd")) {
+      const int target = std::stoi(entry.path().filename().string());
+      const int fd =
+          static_cast<int>(syscall(SYS_pidfd_getfd, pidfd, target, 0));
+      if (fd < 0) {
+        if (errno == EPERM || errno == ENOSYS) {
+          close(pidfd);
+          close(client);
+          GTEST_SKIP() << "pidfd_getfd: " << strerror(errno);
+        }
+        continue;
+      }
+      sockaddr_in peer = {};
+      socklen_t peer_length = sizeof(peer);
+      if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &peer_length) ==
+              0 &&
+          peer.sin_family == AF_INET && peer.sin_port == mine.sin_port) {
+        int nodelay = 0;
+        socklen_t size = sizeof(nodelay);
+        ASSERT_EQ(getsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &nodelay, &size),
+                  0);
+        found = nodelay;
+      }
+      close(fd);
+    }
+    if (found < 0) std::this_thread::sleep_for(milliseconds(20));
+  }
+  close(pidfd);
+  close(client);
+  EXPECT_EQ(found, 1) << "-1: the server's socket of this connection was "
+                         "not found";
 }
 
 TEST(HostileServerTest, DescriptorLimitRaisedToTheHardLimitAtStart) {
