@@ -79,7 +79,7 @@ __attribute__((always_inline)) inline PursuitOffsets PursuitAtT(
   PursuitOffsets out;
   if (!(tau > 0.0) || plan.knots.empty()) return out;
   // The smooth parts: cubic Hermite between the knots around tau.
-  const double x = tau / kPursuitKnotS;
+  const double x = tau * kPerPursuitKnotS;
   const size_t last = plan.knots.size() - 1;
   if (x >= static_cast<double>(last)) {
     const PursuitKnot& k = plan.knots[last];

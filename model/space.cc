@@ -161,7 +161,7 @@ void Corrections(const SpacePlan& plan, const SpaceShift& s, double tau,
 // knots around it.
 __attribute__((always_inline)) inline void HermiteAt(const SpaceShift& s,
                                                      double tau, double* v) {
-  const double x = std::max(tau, 0.0) / s.knot_s;
+  const double x = std::max(tau, 0.0) * s.per_knot_s;
   const size_t last = s.knots.size() - 1;
   const size_t i = std::min(static_cast<size_t>(x), last - 1);
   const double u = x - static_cast<double>(i);
@@ -481,6 +481,7 @@ SpaceShift PlanSpaceShift(const SpacePlan& plan, const SpaceShiftInput& in,
         static_cast<size_t>(std::ceil(s.still_s / kSpaceKnotS - 1e-9));
     const size_t count = std::max<size_t>(m, 1);
     s.knot_s = s.still_s / static_cast<double>(count);
+    s.per_knot_s = 1.0 / s.knot_s;
     s.knots.resize(count + 1);
     constexpr double kStepS = 1e-5;
     for (size_t i = 0; i <= count; ++i) {

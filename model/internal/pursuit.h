@@ -63,6 +63,8 @@ inline constexpr double kHeadFollowLagS = 0.15;
 // Knot spacing and the integration step, seconds; how long after the
 // path's last key the pursuit is still planned (then held).
 inline constexpr double kPursuitKnotS = 0.01;
+// Its inverse: frames find their knot with a multiplication.
+inline constexpr double kPerPursuitKnotS = 100.0;
 inline constexpr double kPursuitStepS = 0.001;
 inline constexpr double kPursuitSettleS = 1.5;
 

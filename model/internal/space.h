@@ -157,8 +157,11 @@ struct SpaceShift {
   bool conjugate = true;
   // A path of points: p and planned are the path's at each time.
   std::shared_ptr<const PursuitPlan> path;
-  // The tabulation of [0, still_s): knots every knot_s.
+  // The tabulation of [0, still_s): knots every knot_s; frames find theirs
+  // by multiplying by per_knot_s = 1 / knot_s (a division is the slowest
+  // step of a frame's read).
   double knot_s = 0.0;
+  double per_knot_s = 0.0;
   std::vector<SpaceKnot> knots;
 };
 
