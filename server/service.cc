@@ -539,52 +539,53 @@ HeadEyeServiceImpl::SynthesizeBehaviour(grpc::CallbackServerContext* context,
   return stream;
 }
 
-grpc::ServerUnaryReactor* HeadEyeServiceImpl::ExpandBehaviour(
+template <typename Request, typename Answer>
+grpc::ServerUnaryReactor* HeadEyeServiceImpl::Unary(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw,
-    grpc::ByteBuffer* response) {
+    grpc::ByteBuffer* response, Method method, const char* name,
+    const char* malformed, std::string (*describe)(const Request&),
+    const std::function<absl::StatusOr<Answer>(const Request&)>& answer,
+    UnarySummary (*summary)(const Answer&)) {
   const uint64_t id = next_call_id_.fetch_add(1, std::memory_order_relaxed);
   const absl::Time start = absl::Now();
-  metrics_.CallStarted(Method::kExpandBehaviour);
+  metrics_.CallStarted(method);
   ConnectionFirstSeen(context->peer());
-  v1::BehaviourRequest request;
-  const absl::Status parsed =
-      ParseBody(*raw, kMalformedBehaviourMessage, &request);
-  const std::string description =
-      parsed.ok() ? DescribeBehaviour(request) : "unparsed";
+  Request request;
+  const absl::Status parsed = ParseBody(*raw, malformed, &request);
+  const std::string description = parsed.ok() ? describe(request) : "unparsed";
   const std::string client = ClientOf(*context, options_.client_metadata_key);
   const absl::Status admission =
       parsed.ok() ? AdmitCall(client, context) : parsed;
   const bool admitted = parsed.ok() && admission.ok();
-  const absl::StatusOr<v1::GazeScript> script =
-      admitted ? BehaviourScript(request)
-               : absl::StatusOr<v1::GazeScript>(admission);
-  const absl::Status status = script.status();
+  const absl::StatusOr<Answer> result =
+      admitted ? answer(request) : absl::StatusOr<Answer>(admission);
+  const absl::Status status = result.status();
   const std::string code(absl::StatusCodeToString(status.code()));
-  if (script.ok()) {
+  if (result.ok()) {
     bool own_buffer = false;
-    grpc::SerializationTraits<v1::GazeScript>::Serialize(*script, response,
-                                                         &own_buffer);
+    grpc::SerializationTraits<Answer>::Serialize(*result, response,
+                                                 &own_buffer);
     metrics_.ResponseSent(response->Length());
+    const UnarySummary said = summary(*result);
     Log(spdlog::level::debug,
-        absl::StrCat("ExpandBehaviour #", id, " from ", context->peer(), " (",
-                     description, "): OK, ", script->targets_size(),
-                     " targets in ",
+        absl::StrCat(name, " #", id, " from ", context->peer(), " (",
+                     description, "): OK, ", said.text, " in ",
                      absl::StrFormat("%.3f", SecondsSince(start) * 1e3), " ms"),
         {{"event", "call"},
-         {"method", "ExpandBehaviour"},
+         {"method", name},
          {"id", id},
          {"peer", context->peer()},
          {"request", description},
          {"code", code},
-         {"targets", script->targets_size()},
+         {said.field, said.value},
          {"ms", SecondsSince(start) * 1e3}});
   } else {
     CountRefusal(status);
     LogFailedCall(
-        absl::StrCat("ExpandBehaviour #", id, " from ", context->peer(), " (",
+        absl::StrCat(name, " #", id, " from ", context->peer(), " (",
                      description, ") failed: ", code, ": ", status.message()),
         {{"event", "call"},
-         {"method", "ExpandBehaviour"},
+         {"method", name},
          {"id", id},
          {"peer", context->peer()},
          {"request", description},
@@ -595,75 +596,45 @@ grpc::ServerUnaryReactor* HeadEyeServiceImpl::ExpandBehaviour(
     AttachField(context, status);
   }
   if (admitted) ReleaseCall(client);
-  metrics_.CallEnded(Method::kExpandBehaviour, status.code(),
-                     SecondsSince(start));
+  metrics_.CallEnded(method, status.code(), SecondsSince(start));
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(wire::ToGrpcStatus(status));
   return reactor;
 }
 
+grpc::ServerUnaryReactor* HeadEyeServiceImpl::ExpandBehaviour(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw,
+    grpc::ByteBuffer* response) {
+  return Unary<v1::BehaviourRequest, v1::GazeScript>(
+      context, raw, response, Method::kExpandBehaviour, "ExpandBehaviour",
+      kMalformedBehaviourMessage, &DescribeBehaviour,
+      [this](const v1::BehaviourRequest& request) {
+        return BehaviourScript(request);
+      },
+      [](const v1::GazeScript& script) {
+        return UnarySummary{absl::StrCat(script.targets_size(), " targets"),
+                            "targets", script.targets_size()};
+      });
+}
+
 grpc::ServerUnaryReactor* HeadEyeServiceImpl::Plan(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw,
     grpc::ByteBuffer* response) {
-  const uint64_t id = next_call_id_.fetch_add(1, std::memory_order_relaxed);
-  const absl::Time start = absl::Now();
-  metrics_.CallStarted(Method::kPlan);
-  ConnectionFirstSeen(context->peer());
-  v1::GazeRequest request;
-  const absl::Status parsed =
-      ParseBody(*raw, kMalformedRequestMessage, &request);
-  const std::string description =
-      parsed.ok() ? DescribeRequest(request) : "unparsed";
-  const std::string client = ClientOf(*context, options_.client_metadata_key);
-  const absl::Status admission =
-      parsed.ok() ? AdmitCall(client, context) : parsed;
-  const bool admitted = parsed.ok() && admission.ok();
-  const absl::StatusOr<Clip> clip =
-      admitted ? ShiftClip(request) : absl::StatusOr<Clip>(admission);
-  const absl::Status status = clip.status();
-  const std::string code(absl::StatusCodeToString(status.code()));
-  if (clip.ok()) {
-    const GazePlan& plan = *clip->plan();
-    v1::GazePlan proto;
-    wire::PlanToProto(plan, &proto);
-    proto.set_model(wire::ModelFromProto(request));
-    bool own_buffer = false;
-    grpc::SerializationTraits<v1::GazePlan>::Serialize(proto, response,
-                                                       &own_buffer);
-    metrics_.ResponseSent(response->Length());
-    Log(spdlog::level::debug,
-        absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     "): OK, N = ", plan.frame_count, " in ",
-                     absl::StrFormat("%.3f", SecondsSince(start) * 1e3), " ms"),
-        {{"event", "call"},
-         {"method", "Plan"},
-         {"id", id},
-         {"peer", context->peer()},
-         {"request", description},
-         {"code", code},
-         {"frames", plan.frame_count},
-         {"ms", SecondsSince(start) * 1e3}});
-  } else {
-    CountRefusal(status);
-    LogFailedCall(
-        absl::StrCat("Plan #", id, " from ", context->peer(), " (", description,
-                     ") failed: ", code, ": ", status.message()),
-        {{"event", "call"},
-         {"method", "Plan"},
-         {"id", id},
-         {"peer", context->peer()},
-         {"request", description},
-         {"code", code},
-         {"error", status.message()},
-         {"ended_by", "server"},
-         {"ms", SecondsSince(start) * 1e3}});
-    AttachField(context, status);
-  }
-  if (admitted) ReleaseCall(client);
-  metrics_.CallEnded(Method::kPlan, status.code(), SecondsSince(start));
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(wire::ToGrpcStatus(status));
-  return reactor;
+  return Unary<v1::GazeRequest, v1::GazePlan>(
+      context, raw, response, Method::kPlan, "Plan", kMalformedRequestMessage,
+      &DescribeRequest,
+      [this](const v1::GazeRequest& request) -> absl::StatusOr<v1::GazePlan> {
+        const absl::StatusOr<Clip> clip = ShiftClip(request);
+        if (!clip.ok()) return clip.status();
+        v1::GazePlan proto;
+        wire::PlanToProto(*clip->plan(), &proto);
+        proto.set_model(wire::ModelFromProto(request));
+        return proto;
+      },
+      [](const v1::GazePlan& plan) {
+        return UnarySummary{absl::StrCat("N = ", plan.frame_count()), "frames",
+                            static_cast<int64_t>(plan.frame_count())};
+      });
 }
 
 grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>*

@@ -222,6 +222,25 @@ class HeadEyeServiceImpl final : public HeadEyeRawService {
   void StreamScript(ClipStream<Encoding>* stream,
                     const v1::GazeScript& request);
 
+  // What a unary call's OK answer says in its log line: "N = 121" with
+  // {"frames", 121}.
+  struct UnarySummary {
+    std::string text;
+    const char* field;
+    int64_t value;
+  };
+  // One unary call, the same for every unary RPC: parse `raw` as a Request
+  // (INVALID_ARGUMENT with `malformed` otherwise), admit it, `answer` it,
+  // serialize the answer into `response`, log it (debug when OK, warn
+  // through the rate limit when refused), count it, release it.
+  template <typename Request, typename Answer>
+  grpc::ServerUnaryReactor* Unary(
+      grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw,
+      grpc::ByteBuffer* response, Method method, const char* name,
+      const char* malformed, std::string (*describe)(const Request&),
+      const std::function<absl::StatusOr<Answer>(const Request&)>& answer,
+      UnarySummary (*summary)(const Answer&));
+
   // Counts a call of `client` in: OK, or RESOURCE_EXHAUSTED (and not
   // counted) past max_calls_total or the client's share, with the retry
   // hint added to `context`'s trailing metadata.
