@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "absl/strings/cord.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "behaviour/internal/plan.h"
 #include "headeye/model/numbers.h"
 #include "headeye/model/request.h"
 #include "model/internal/blinks.h"
@@ -244,6 +246,23 @@ absl::Status CheckPoint(const Vec3& p, const Vec3& eye_midpoint,
                          VecText(p)));
 }
 
+// A conversation's shares and aversion chance, named prefix + their name.
+absl::Status CheckTunables(const Conversation& c, const std::string& prefix) {
+  const std::pair<Row, double> tunables[] = {
+      {kRowListeningShare, c.listening_face_share},
+      {kRowSpeakingShare, c.speaking_face_share},
+      {kRowAversionChance, c.turn_aversion_chance}};
+  for (const auto& [row, value] : tunables) {
+    const std::string name(LimitOf(row).wire_name);
+    const std::string path =
+        prefix + name.substr(std::string("spans[k].conversation").size());
+    if (absl::Status s = CheckField(LimitOf(row), path, value); !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::Status CheckConversation(const Conversation& c, const BehaviourSpan& span,
                                size_t k, const Vec3& eye_midpoint) {
   if (absl::Status s = CheckPartner(c.partner_eyes, eye_midpoint,
@@ -289,19 +308,7 @@ absl::Status CheckConversation(const Conversation& c, const BehaviourSpan& span,
                        static_cast<int>(turn.role)));
     }
   }
-  const std::pair<Row, double> tunables[] = {
-      {kRowListeningShare, c.listening_face_share},
-      {kRowSpeakingShare, c.speaking_face_share},
-      {kRowAversionChance, c.turn_aversion_chance}};
-  for (const auto& [row, value] : tunables) {
-    const std::string name(LimitOf(row).wire_name);
-    const std::string path =
-        SpanPath(k, name.substr(std::string("spans[k]").size()));
-    if (absl::Status s = CheckField(LimitOf(row), path, value); !s.ok()) {
-      return s;
-    }
-  }
-  return absl::OkStatus();
+  return CheckTunables(c, SpanPath(k, ".conversation"));
 }
 
 absl::Status CheckIdle(const Idle& idle, size_t k, const Vec3& eye_midpoint) {
@@ -332,80 +339,8 @@ absl::Status CheckIdle(const Idle& idle, size_t k, const Vec3& eye_midpoint) {
                     idle.fixation_median_s);
 }
 
-// --- Draws -------------------------------------------------------------------
-
-// A span's stream of uniform draws: draw n (n = 1, 2, ...) is
-// UnitIntervalOf(SplitMix64Output(span_seed, n)), span_seed =
-// SplitMix64Output(seed ^ kBehaviourSalt, span index + 1). Draws are taken
-// in the order the span's plan advances in time, so a choice never depends
-// on one made later.
+// The draws' salt (internal::BehaviourSpanSeed).
 constexpr uint64_t kBehaviourSalt = 0x6265686176696F72ULL;  // "behavior"
-
-class Draws {
- public:
-  Draws(uint64_t seed, size_t span)
-      : seed_(SplitMix64Output(seed ^ kBehaviourSalt,
-                               static_cast<uint64_t>(span) + 1)) {}
-
-  double Uniform() { return UnitIntervalOf(SplitMix64Output(seed_, ++n_)); }
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  // A standard normal by Box and Muller (1958), from two draws.
-  double Normal() {
-    const double u1 = Uniform();
-    const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * kPi * u2);
-  }
-  // Log-normal with this median and log-spread, clamped to [lo, hi].
-  double LogNormal(double median, double sigma, double lo, double hi) {
-    return std::clamp(median * std::exp(sigma * Normal()), lo, hi);
-  }
-
- private:
-  uint64_t seed_;
-  uint64_t n_ = 0;
-};
-
-// --- Emitting targets --------------------------------------------------------
-
-class Targets {
- public:
-  explicit Targets(std::vector<GazeTarget>* out) : out_(out) {}
-
-  // A target from `onset_s`, planned to be held for `planned_s` (its
-  // display time, which the shift's parameters read: given explicitly, so
-  // a shift never reads the next onset).
-  void Point(double onset_s, const Vec3& p, double planned_s) {
-    GazeTarget t;
-    t.onset_s = onset_s;
-    t.position = p;
-    t.display_time_s = DisplayTime(planned_s);
-    Push(std::move(t));
-  }
-  void Angle(double onset_s, double yaw_deg, double pitch_deg,
-             double planned_s) {
-    GazeTarget t;
-    t.onset_s = onset_s;
-    t.yaw_deg = yaw_deg;
-    t.pitch_deg = pitch_deg;
-    t.display_time_s = DisplayTime(planned_s);
-    Push(std::move(t));
-  }
-
- private:
-  static double DisplayTime(double planned_s) {
-    return std::clamp(planned_s, 0.05, kMaxDisplayTimeS);
-  }
-  // Two choices at one instant: the later one is what the character does.
-  void Push(GazeTarget t) {
-    if (!out_->empty() && !(t.onset_s > out_->back().onset_s)) {
-      t.onset_s = out_->back().onset_s;
-      out_->back() = std::move(t);
-      return;
-    }
-    out_->push_back(std::move(t));
-  }
-  std::vector<GazeTarget>* out_;
-};
 
 // --- Conversation ------------------------------------------------------------
 
@@ -430,8 +365,6 @@ constexpr double kScanMaxS = 1.2;
 // How long an aversion's start still looks like the face on the frames
 // (measured: planned aversions show about this much shorter), seconds.
 constexpr double kAversionLagS = 0.25;
-// Before a turn's end the gaze is back on the face this long, seconds.
-constexpr double kLookBackS = 1.0;
 // Role time before the face episodes are steered toward the share.
 constexpr double kSteerAfterS = 10.0;
 constexpr double kSteerGain = 0.3;
@@ -441,89 +374,88 @@ double MeanOfLogNormal(double median, double sigma) {
   return median * std::exp(0.5 * sigma * sigma);
 }
 
-class ConversationPlanner {
- public:
-  ConversationPlanner(const Conversation& c, const BehaviourSpan& span,
-                      const Vec3& eye_midpoint, Draws* draws, Targets* out)
-      : c_(c),
-        span_(span),
-        eye_(eye_midpoint),
-        face_(PartnerFace(c.partner_eyes, eye_midpoint)),
-        distance_(Norm(Sub(c.partner_eyes, eye_midpoint))),
-        toward_(Unit(Sub(c.partner_eyes, eye_midpoint))),
-        draws_(*draws),
-        out_(*out) {
-    const double listening = c.listening_face_share == 0.0
-                                 ? kDefaultListeningFaceShare
-                                 : c.listening_face_share;
-    const double speaking = c.speaking_face_share == 0.0
-                                ? kDefaultSpeakingFaceShare
-                                : c.speaking_face_share;
-    aversion_chance_ = c.turn_aversion_chance == 0.0
-                           ? kDefaultTurnAversionChance
-                           : c.turn_aversion_chance;
-    // A face episode's median so that face / (face + away) is the share.
-    face_median_[0] = FaceMedian(listening, kListeningAversionMedianS);
-    face_median_[1] = FaceMedian(speaking, kSpeakingAversionMedianS);
-    target_odds_[0] = listening / (1.0 - listening);
-    target_odds_[1] = speaking / (1.0 - speaking);
-  }
+// A face episode's median so that face / (face + away) is the share.
+double FaceMedian(double share, double aversion_median) {
+  const double away = MeanOfLogNormal(aversion_median, kAversionSigma);
+  const double face = share / (1.0 - share) * away;
+  return face / std::exp(0.5 * kFaceSigma * kFaceSigma);
+}
 
-  void Plan() {
-    for (size_t j = 0; j < c_.turns.size(); ++j) {
-      const double start = c_.turns[j].start_s;
-      const double end =
-          j + 1 < c_.turns.size() ? c_.turns[j + 1].start_s : span_.end_s;
-      PlanTurn(c_.turns[j].role == Role::kSpeaking, start, end);
+// One turn of a conversation. A decision at time x reads the turn's end
+// only as known at x (the last of `ends` with known_s <= x): the end cuts
+// what is planned past it, and it is what live sessions learn late.
+class TurnPlanner {
+ public:
+  TurnPlanner(const internal::ConversationShape& shape, uint64_t span_seed,
+              absl::Span<const internal::TurnEnd> ends, double horizon_s,
+              internal::ConversationState* state, std::vector<GazeTarget>* out)
+      : shape_(shape),
+        draws_(span_seed, state->draws),
+        ends_(ends),
+        end_(ends.empty() ? kInfinity : ends.back().end_s),
+        horizon_(horizon_s),
+        state_(*state),
+        out_(out) {}
+
+  // [start, end_); false if stopped at the horizon.
+  bool Plan(bool speaking, double start) {
+    role_ = speaking ? 1 : 0;
+    double t = start;
+    if (speaking && draws_.Uniform() < shape_.aversion_chance) {
+      const double at = start + draws_.Uniform(kTurnAversionDelayMinS,
+                                               kTurnAversionDelayMaxS);
+      if (at < end_ && CanAvert(at)) {
+        // Until the aversion starts the gaze stays where it is.
+        Account(start, at, state_.on_face);
+        t = Avert(speaking, at);
+      }
     }
+    while (t < end_ && !stopped_) {
+      t = FaceEpisode(speaking, t);
+      if (stopped_ || t >= end_ || !CanAvert(t)) break;
+      t = Avert(speaking, t);
+    }
+    if (t < end_ && !stopped_) Scan(t, end_);
+    state_.draws = draws_.count();
+    return !stopped_;
   }
 
  private:
-  static double FaceMedian(double share, double aversion_median) {
-    const double away = MeanOfLogNormal(aversion_median, kAversionSigma);
-    const double face = share / (1.0 - share) * away;
-    return face / std::exp(0.5 * kFaceSigma * kFaceSigma);
-  }
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-  // One turn, [start, end). Its end is known from end - kTurnNoticeS on;
-  // the gaze is back on the face by end - kLookBackS, and no aversion
-  // starts that could not last kAversionMinS before then.
-  void PlanTurn(bool speaking, double start, double end) {
-    role_ = speaking ? 1 : 0;
-    known_ = end - kTurnNoticeS;
-    back_by_ = end - kLookBackS;
-    double t = start;
-    if (speaking && draws_.Uniform() < aversion_chance_) {
-      const double at = start + draws_.Uniform(kTurnAversionDelayMinS,
-                                               kTurnAversionDelayMaxS);
-      if (at < end && CanAvert(at)) {
-        // Until the aversion starts the gaze stays where it is.
-        Account(start, at, on_face_);
-        t = Avert(speaking, at, end);
-      }
+  // The end as known at t; nullptr while unknown.
+  const internal::TurnEnd* KnownAt(double t) const {
+    const internal::TurnEnd* known = nullptr;
+    for (const internal::TurnEnd& e : ends_) {
+      if (e.known_s <= t) known = &e;
     }
-    while (t < end) {
-      t = FaceEpisode(speaking, t, end);
-      if (t >= end || !CanAvert(t)) break;
-      t = Avert(speaking, t, end);
-    }
-    if (t < end) Scan(t, end);
+    return known;
   }
 
   // Whether an aversion may start at t: always while the turn's end is
   // unknown; once it is known, if it can last its minimum before the look
   // back.
   bool CanAvert(double t) const {
-    return t < known_ || t + kAversionMinS <= back_by_;
+    const internal::TurnEnd* known = KnownAt(t);
+    return known == nullptr || t + kAversionMinS <= known->back_by_s;
+  }
+
+  void Emit(double onset_s, const Vec3& p, double planned_s) {
+    if (onset_s >= horizon_) {
+      stopped_ = true;
+      return;
+    }
+    internal::Targets(out_).Point(onset_s, p, planned_s);
   }
 
   // Looks at the face from t for one episode; returns when it ends (at the
   // turn's end at the latest).
-  double FaceEpisode(bool speaking, double t, double end) {
+  double FaceEpisode(bool speaking, double t) {
     const int role = speaking ? 1 : 0;
-    const double length = draws_.LogNormal(face_median_[role] * Steer(role),
-                                           kFaceSigma, kFaceMinS, kFaceMaxS);
-    const double until = std::min(t + length, end);
+    const double length =
+        draws_.LogNormal(shape_.face_median[role] * Steer(role), kFaceSigma,
+                         kFaceMinS, kFaceMaxS);
+    const double until = std::min(t + length, end_);
     Scan(t, until);
     return until;
   }
@@ -531,13 +463,13 @@ class ConversationPlanner {
   // Fixations among the face's three points over [t, until).
   void Scan(double t, double until) {
     Account(t, until, true);
-    while (t < until) {
+    while (t < until && !stopped_) {
       const double d =
           draws_.LogNormal(kScanMedianS, kScanSigma, kScanMinS, kScanMaxS);
       const int next = NextFacePoint();
-      out_.Point(t, face_.points[next], d);
-      face_point_ = next;
-      on_face_ = true;
+      Emit(t, shape_.face.points[next], d);
+      state_.face_point = next;
+      state_.on_face = true;
       t += d;
     }
   }
@@ -548,8 +480,8 @@ class ConversationPlanner {
   // place of attention; the mouth is scanned too).
   int NextFacePoint() {
     const double u = draws_.Uniform();
-    if (!on_face_) return u < 0.45 ? 0 : (u < 0.9 ? 1 : 2);
-    switch (face_point_) {
+    if (!state_.on_face) return u < 0.45 ? 0 : (u < 0.9 ? 1 : 2);
+    switch (state_.face_point) {
       case 0:
         return u < 0.6 ? 1 : 2;
       case 1:
@@ -560,9 +492,9 @@ class ConversationPlanner {
   }
 
   // An aversion from t, sideways or down; returns when the gaze comes back:
-  // after the length drawn, or at the look back if the turn's end becomes
-  // known meanwhile (but never before kAversionMinS).
-  double Avert(bool speaking, double t, double end) {
+  // after the length drawn, or at the look back of each end learnt while
+  // it lasts (but never before kAversionMinS).
+  double Avert(bool speaking, double t) {
     const double length = draws_.LogNormal(
         speaking ? kSpeakingAversionMedianS : kListeningAversionMedianS,
         kAversionSigma, kAversionMinS, kAversionMaxS);
@@ -570,15 +502,19 @@ class ConversationPlanner {
     const double which = draws_.Uniform();
     const double jitter = draws_.Uniform(-1.0, 1.0);
     double back = t + length;
-    if (back > known_) {
-      back = std::min(back, std::max(back_by_, t + kAversionMinS));
+    for (const internal::TurnEnd& e : ends_) {
+      if (back > e.known_s) {
+        back = std::min(back, std::max(e.back_by_s, t + kAversionMinS));
+        back = std::min(back, e.end_s);
+      }
     }
-    back = std::min(back, end);
+    back = std::min(back, end_);
     // Axes across the line of sight: `side` horizontal (toward +X when
     // looking along +Z), `down` below it.
+    const Vec3& toward = shape_.toward;
     const Vec3 up = {0.0, 1.0, 0.0};
-    const Vec3 side = Unit(Cross(up, toward_));
-    const Vec3 down = Cross(side, toward_);
+    const Vec3 side = Unit(Cross(up, toward));
+    const Vec3 down = Cross(side, toward);
     Vec3 across;
     if (which < 0.35) {
       across = side;
@@ -590,11 +526,11 @@ class ConversationPlanner {
     }
     const double a = amplitude / kDegPerRad;
     const Vec3 direction =
-        Add(Scale(toward_, std::cos(a)), Scale(across, std::sin(a)));
+        Add(Scale(toward, std::cos(a)), Scale(across, std::sin(a)));
     // Its display time is the length drawn, not the cut one: the cut is
     // known only later.
-    out_.Point(t, Add(eye_, Scale(direction, distance_)), length);
-    on_face_ = false;
+    Emit(t, Add(shape_.eye, Scale(direction, shape_.distance)), length);
+    state_.on_face = false;
     // The frames' gaze is still on the face while the shift away starts
     // (latency and the saccade's first part), which the share counts.
     const double lag = std::min(kAversionLagS, back - t);
@@ -606,8 +542,8 @@ class ConversationPlanner {
   // The gaze's time so far in the current role, on the face and in all.
   void Account(double from, double to, bool face) {
     if (!(to > from)) return;
-    total_s_[role_] += to - from;
-    if (face) face_s_[role_] += to - from;
+    state_.total_s[role_] += to - from;
+    if (face) state_.face_s[role_] += to - from;
   }
 
   // How much longer than the share alone says the next face episode is
@@ -616,36 +552,27 @@ class ConversationPlanner {
   // steered (integrally) by the ratio of the target odds to the odds so
   // far, within [1/8, 8], from kSteerAfterS of the role on.
   double Steer(int role) {
-    if (total_s_[role] >= kSteerAfterS) {
+    if (state_.total_s[role] >= kSteerAfterS) {
       const double share =
-          std::clamp(face_s_[role] / total_s_[role], 0.02, 0.98);
+          std::clamp(state_.face_s[role] / state_.total_s[role], 0.02, 0.98);
       const double odds = share / (1.0 - share);
-      log_steer_[role] = std::clamp(
-          log_steer_[role] + kSteerGain * std::log(target_odds_[role] / odds),
-          -kMaxLogSteer, kMaxLogSteer);
+      state_.log_steer[role] =
+          std::clamp(state_.log_steer[role] +
+                         kSteerGain * std::log(shape_.target_odds[role] / odds),
+                     -kMaxLogSteer, kMaxLogSteer);
     }
-    return std::exp(log_steer_[role]);
+    return std::exp(state_.log_steer[role]);
   }
 
-  const Conversation& c_;
-  const BehaviourSpan& span_;
-  const Vec3 eye_;
-  const FaceTriangle face_;
-  const double distance_;
-  const Vec3 toward_;
-  Draws& draws_;
-  Targets& out_;
-  double aversion_chance_ = kDefaultTurnAversionChance;
-  double face_median_[2] = {1.0, 1.0};
-  double target_odds_[2] = {1.0, 1.0};
-  double face_s_[2] = {0.0, 0.0};
-  double log_steer_[2] = {0.0, 0.0};
-  double total_s_[2] = {0.0, 0.0};
+  const internal::ConversationShape& shape_;
+  internal::Draws draws_;
+  const absl::Span<const internal::TurnEnd> ends_;
+  const double end_;
+  const double horizon_;
+  internal::ConversationState& state_;
+  std::vector<GazeTarget>* const out_;
   int role_ = 0;
-  double known_ = 0.0;
-  double back_by_ = 0.0;
-  bool on_face_ = false;
-  int face_point_ = 0;
+  bool stopped_ = false;
 };
 
 // --- Idle
@@ -662,8 +589,8 @@ constexpr double kLookAboutMaxPitchDeg = 20.0;
 constexpr double kLookAboutMinShiftDeg = 4.0;
 constexpr int kLookAboutTries = 8;
 
-void PlanIdle(const Idle& idle, const BehaviourSpan& span, Draws& draws,
-              Targets& out) {
+void PlanIdle(const Idle& idle, const BehaviourSpan& span,
+              internal::Draws& draws, internal::Targets& out) {
   const double median = idle.fixation_median_s == 0.0 ? kDefaultIdleFixationS
                                                       : idle.fixation_median_s;
   const auto fixation = [&](double scale) {
@@ -856,13 +783,27 @@ absl::StatusOr<GazeScript> ExpandBehaviour(const BehaviourRequest& request,
   if (absl::Status s = ValidateBehaviourRequest(request); !s.ok()) return s;
   GazeScript script = request.script;
   const Vec3 eye = EyeMidpointOf(script);
-  Targets out(&script.targets);
+  internal::Targets out(&script.targets);
   for (size_t k = 0; k < request.spans.size(); ++k) {
     const BehaviourSpan& span = request.spans[k];
-    Draws draws(script.seed, k);
+    const uint64_t span_seed = internal::BehaviourSpanSeed(script.seed, k);
     if (const auto* c = std::get_if<Conversation>(&span.kind)) {
-      ConversationPlanner(*c, span, eye, &draws, &out).Plan();
+      // Every turn's end is known kTurnNoticeS ahead, the last one's the
+      // span's end.
+      const internal::ConversationShape shape =
+          internal::MakeConversationShape(*c, eye);
+      internal::ConversationState state;
+      for (size_t j = 0; j < c->turns.size(); ++j) {
+        const double end =
+            j + 1 < c->turns.size() ? c->turns[j + 1].start_s : span.end_s;
+        const internal::TurnEnd ends[] = {internal::EndKnownAhead(end)};
+        internal::PlanConversationTurn(
+            shape, span_seed, c->turns[j].role == Role::kSpeaking,
+            c->turns[j].start_s, ends, std::numeric_limits<double>::infinity(),
+            &state, &script.targets);
+      }
     } else {
+      internal::Draws draws(span_seed, 0);
       PlanIdle(std::get<Idle>(span.kind), span, draws, out);
     }
   }
@@ -879,5 +820,94 @@ absl::StatusOr<GazeScript> ExpandBehaviour(const BehaviourRequest& request,
   }
   return script;
 }
+
+namespace internal {
+
+uint64_t BehaviourSpanSeed(uint64_t seed, size_t span) {
+  return SplitMix64Output(seed ^ kBehaviourSalt,
+                          static_cast<uint64_t>(span) + 1);
+}
+
+double Draws::Uniform() {
+  return UnitIntervalOf(SplitMix64Output(seed_, ++n_));
+}
+double Draws::Normal() {
+  const double u1 = Uniform();
+  const double u2 = Uniform();
+  return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * kPi * u2);
+}
+double Draws::LogNormal(double median, double sigma, double lo, double hi) {
+  return std::clamp(median * std::exp(sigma * Normal()), lo, hi);
+}
+
+void Targets::Point(double onset_s, const Vec3& p, double planned_s) {
+  GazeTarget t;
+  t.onset_s = onset_s;
+  t.position = p;
+  t.display_time_s = std::clamp(planned_s, 0.05, kMaxDisplayTimeS);
+  Push(std::move(t));
+}
+void Targets::Angle(double onset_s, double yaw_deg, double pitch_deg,
+                    double planned_s) {
+  GazeTarget t;
+  t.onset_s = onset_s;
+  t.yaw_deg = yaw_deg;
+  t.pitch_deg = pitch_deg;
+  t.display_time_s = std::clamp(planned_s, 0.05, kMaxDisplayTimeS);
+  Push(std::move(t));
+}
+void Targets::Push(GazeTarget t) {
+  if (!out_->empty() && !(t.onset_s > out_->back().onset_s)) {
+    t.onset_s = out_->back().onset_s;
+    out_->back() = std::move(t);
+    return;
+  }
+  out_->push_back(std::move(t));
+}
+
+ConversationShape MakeConversationShape(const Conversation& c,
+                                        const Vec3& eye_midpoint) {
+  ConversationShape shape;
+  shape.eye = eye_midpoint;
+  shape.face = PartnerFace(c.partner_eyes, eye_midpoint);
+  shape.distance = Norm(Sub(c.partner_eyes, eye_midpoint));
+  shape.toward = Unit(Sub(c.partner_eyes, eye_midpoint));
+  const double listening = c.listening_face_share == 0.0
+                               ? kDefaultListeningFaceShare
+                               : c.listening_face_share;
+  const double speaking = c.speaking_face_share == 0.0
+                              ? kDefaultSpeakingFaceShare
+                              : c.speaking_face_share;
+  shape.aversion_chance = c.turn_aversion_chance == 0.0
+                              ? kDefaultTurnAversionChance
+                              : c.turn_aversion_chance;
+  shape.face_median[0] = FaceMedian(listening, kListeningAversionMedianS);
+  shape.face_median[1] = FaceMedian(speaking, kSpeakingAversionMedianS);
+  shape.target_odds[0] = listening / (1.0 - listening);
+  shape.target_odds[1] = speaking / (1.0 - speaking);
+  return shape;
+}
+
+bool PlanConversationTurn(const ConversationShape& shape, uint64_t span_seed,
+                          bool speaking, double start_s,
+                          absl::Span<const TurnEnd> ends, double horizon_s,
+                          ConversationState* state,
+                          std::vector<GazeTarget>* out) {
+  return TurnPlanner(shape, span_seed, ends, horizon_s, state, out)
+      .Plan(speaking, start_s);
+}
+
+absl::Status CheckConversationFields(const Conversation& c,
+                                     const Vec3& eye_midpoint,
+                                     const std::string& prefix) {
+  if (absl::Status s =
+          CheckPartner(c.partner_eyes, eye_midpoint, prefix + ".partner_eyes");
+      !s.ok()) {
+    return s;
+  }
+  return CheckTunables(c, prefix);
+}
+
+}  // namespace internal
 
 }  // namespace headeye
