@@ -2,6 +2,7 @@
 # into gaze scripts; pure C++ on the model and abseil, like the model.
 add_library(headeye_behaviour
   behaviour.cc
+  live.cc
 )
 add_library(headeye::behaviour ALIAS headeye_behaviour)
 set_target_properties(headeye_behaviour PROPERTIES EXPORT_NAME behaviour)

@@ -404,9 +404,18 @@ class TurnPlanner {
     if (speaking && draws_.Uniform() < shape_.aversion_chance) {
       const double at = start + draws_.Uniform(kTurnAversionDelayMinS,
                                                kTurnAversionDelayMaxS);
-      if (at < end_ && CanAvert(at)) {
-        // Until the aversion starts the gaze stays where it is.
-        Account(start, at, state_.on_face);
+      // Decided at the turn's start, on what is known then: the other
+      // choice plans from the start.
+      const internal::TurnEnd* known = KnownAt(start);
+      if (known == nullptr ||
+          (at < known->end_s && at + kAversionMinS <= known->back_by_s)) {
+        // Until the aversion starts the gaze stays where it is; a turn
+        // that ends before (learnt late) has nothing else.
+        Account(start, std::min(at, end_), state_.on_face);
+        if (at >= end_) {
+          state_.draws = draws_.count();
+          return true;
+        }
         t = Avert(speaking, at);
       }
     }

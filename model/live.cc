@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -335,7 +336,9 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
                      " s of clock; advance_to_s ", FormatShortest(to),
                      " is past it"));
   }
-  const size_t due = s.Due(to);
+  // With no character added and the clock where it was, nothing has become
+  // due since the last advance was checked.
+  const size_t due = input.add.empty() && to == clock ? 0 : s.Due(to);
   if (due > kMaxLiveFramesPerAdvance) {
     return Exhausted(
         "advance_to_s",
@@ -382,6 +385,11 @@ size_t LiveSession::TakeDue(
 double LiveSession::clock_s() const { return impl_->clock_s; }
 size_t LiveSession::character_count() const { return impl_->characters.size(); }
 size_t LiveSession::target_count() const { return impl_->targets; }
+std::optional<uint32_t> LiveSession::frames_taken(uint32_t id) const {
+  const auto it = impl_->characters.find(id);
+  if (it == impl_->characters.end()) return std::nullopt;
+  return it->second.next;
+}
 size_t LiveSession::frames_due() const { return impl_->Due(impl_->clock_s); }
 
 }  // namespace headeye

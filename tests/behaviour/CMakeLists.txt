@@ -5,6 +5,7 @@
 add_executable(headeye_behaviour_test
   behaviour_validation_test.cc
   behaviour_statistics_test.cc
+  live_behaviour_test.cc
 )
 target_include_directories(headeye_behaviour_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(headeye_behaviour_test PRIVATE headeye::behaviour headeye::model

@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "absl/functional/function_ref.h"
@@ -181,6 +182,9 @@ class LiveSession {
 
   double clock_s() const;
   size_t character_count() const;
+  // The frames of character `id` taken so far; nullopt if it is not in the
+  // session (never added, removed, or ended).
+  std::optional<uint32_t> frames_taken(uint32_t id) const;
   size_t target_count() const;
   // Frames due and not yet taken.
   size_t frames_due() const;
