@@ -14,7 +14,8 @@ target_include_directories(headeye_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(headeye_client
-  PUBLIC headeye::model gRPC::grpc++ absl::status absl::statusor absl::time
+  PUBLIC headeye::model headeye::behaviour gRPC::grpc++ absl::status
+    absl::statusor absl::time
   PRIVATE headeye_wire headeye_health_proto absl::strings)
 
 # The headeye CLI: everything but flag parsing lives in headeye_cli so tests

@@ -28,6 +28,14 @@ void LiveSession::LookAt(uint32_t id, const GazeTarget& target) {
   pending_.events.push_back({.id = id, .target = target});
 }
 
+void LiveSession::StartTurn(uint32_t id, const LiveTurn& turn) {
+  pending_.events.push_back({.id = id, .turn = turn});
+}
+
+void LiveSession::Send(const LiveBehaviourEvent& event) {
+  pending_.events.push_back(event);
+}
+
 void LiveSession::Remove(uint32_t id) { pending_.remove.push_back(id); }
 
 absl::Status LiveSession::Advance(double clock_s, const LiveFrameSink& sink) {
@@ -35,9 +43,9 @@ absl::Status LiveSession::Advance(double clock_s, const LiveFrameSink& sink) {
     return absl::FailedPreconditionError(
         absl::StrCat("the live session has ended: ", failed_.message()));
   }
-  LiveInput input = std::move(pending_);
+  LiveBehaviourInput input = std::move(pending_);
   std::vector<std::string> models = std::move(pending_models_);
-  pending_ = LiveInput();
+  pending_ = LiveBehaviourInput();
   pending_models_.clear();
   input.advance_to_s = clock_s;
   history_.push_back(input);
@@ -70,7 +78,7 @@ absl::Status LiveSession::Rebuild(const LiveSession& old,
         break;
       }
     }
-    const LiveInput& input = old.history_[i];
+    const LiveBehaviourInput& input = old.history_[i];
     for (size_t a = 0; a < input.add.size(); ++a) {
       Add(input.add[a].id, input.add[a].start_s, input.add[a].script,
           a < old.history_models_[i].size() ? old.history_models_[i][a] : "");
@@ -97,10 +105,10 @@ class LocalLiveSession final : public LiveSession {
   absl::Status Close() override { return absl::OkStatus(); }
 
  protected:
-  absl::Status Exchange(const LiveInput& input,
+  absl::Status Exchange(const LiveBehaviourInput& input,
                         const std::vector<std::string>& models,
                         const LiveFrameSink& sink) override {
-    LiveInput with_tables = input;
+    LiveBehaviourInput with_tables = input;
     for (size_t i = 0; i < with_tables.add.size(); ++i) {
       // The server's registry, here its one model.
       const std::string& name = i < models.size() ? models[i] : "";
@@ -122,7 +130,7 @@ class LocalLiveSession final : public LiveSession {
 
  private:
   std::shared_ptr<const ModelTables> tables_;
-  headeye::LiveSession session_;
+  LiveBehaviourSession session_;
 };
 
 // One Live stream.
@@ -150,7 +158,7 @@ class RemoteLiveSession final : public LiveSession {
   }
 
  protected:
-  absl::Status Exchange(const LiveInput& input,
+  absl::Status Exchange(const LiveBehaviourInput& input,
                         const std::vector<std::string>& models,
                         const LiveFrameSink& sink) override {
     if (stream_ == nullptr) {
@@ -166,7 +174,7 @@ class RemoteLiveSession final : public LiveSession {
       }
       stream_ = stub_->Live(&context_);
     }
-    const v1::LiveInput proto = wire::LiveInputToProto(input, models);
+    const v1::LiveInput proto = wire::LiveBehaviourInputToProto(input, models);
     if (!stream_->Write(proto)) return FinishStream();
     v1::LiveOutput output;
     if (!stream_->Read(&output)) return FinishStream();

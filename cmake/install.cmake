@@ -6,7 +6,7 @@
 #   behaviour    headeye::behaviour          model
 #   proto        headeye::proto              Protobuf, gRPC
 #   model_file   headeye::model_file         model; Protobuf, OpenSSL
-#   client       headeye::client             model, proto; gRPC
+#   client       headeye::client             model, behaviour, proto; gRPC
 #   export       headeye::export             model; nlohmann_json
 #   plot         headeye::plot               model; cairo (pkg-config)
 #   calibration  headeye::calibration        model, model_file; Ceres, cairo

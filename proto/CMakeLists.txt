@@ -101,7 +101,7 @@ add_library(headeye::wire ALIAS headeye_wire)
 set_target_properties(headeye_wire PROPERTIES EXPORT_NAME wire)
 target_include_directories(headeye_wire PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(headeye_wire PUBLIC headeye::proto headeye::model
-  absl::status absl::statusor absl::strings)
+  headeye::behaviour absl::status absl::statusor absl::strings)
 
 # Behaviour requests on the wire, for the server and the CLI (not installed:
 # only executables link it).

@@ -38,15 +38,116 @@ GazeTarget TargetToModel(const v1::GazeTarget& proto) {
   return std::move(ToModel(script).targets[0]);
 }
 
+Vec3 Vec3Of(const v1::Vec3& v) { return {v.x_m(), v.y_m(), v.z_m()}; }
+void Vec3ToProto(const Vec3& v, v1::Vec3* proto) {
+  proto->set_x_m(v.x_m);
+  proto->set_y_m(v.y_m);
+  proto->set_z_m(v.z_m);
+}
+
+Conversation ConversationToModel(const v1::Conversation& proto) {
+  Conversation c;
+  c.partner_eyes = Vec3Of(proto.partner_eyes());
+  for (const v1::Turn& t : proto.turns()) {
+    c.turns.push_back({t.start_s(), static_cast<Role>(t.role())});
+  }
+  c.listening_face_share = proto.listening_face_share();
+  c.speaking_face_share = proto.speaking_face_share();
+  c.turn_aversion_chance = proto.turn_aversion_chance();
+  return c;
+}
+
+void ConversationToProto(const Conversation& c, v1::Conversation* proto) {
+  Vec3ToProto(c.partner_eyes, proto->mutable_partner_eyes());
+  for (const Turn& t : c.turns) {
+    v1::Turn* turn = proto->add_turns();
+    turn->set_start_s(t.start_s);
+    turn->set_role(static_cast<v1::Role>(t.role));
+  }
+  proto->set_listening_face_share(c.listening_face_share);
+  proto->set_speaking_face_share(c.speaking_face_share);
+  proto->set_turn_aversion_chance(c.turn_aversion_chance);
+}
+
+std::vector<LiveCharacter> AddToModel(const v1::LiveInput& proto) {
+  std::vector<LiveCharacter> add;
+  add.reserve(proto.add_size());
+  for (const v1::LiveCharacter& c : proto.add()) {
+    add.push_back(
+        {.id = c.id(), .start_s = c.start_s(), .script = ToModel(c.script())});
+  }
+  return add;
+}
+
+void AddToProto(const std::vector<LiveCharacter>& add,
+                const std::vector<std::string>& models, v1::LiveInput* proto) {
+  for (size_t i = 0; i < add.size(); ++i) {
+    const LiveCharacter& c = add[i];
+    v1::LiveCharacter* a = proto->add_add();
+    a->set_id(c.id);
+    a->set_start_s(c.start_s);
+    *a->mutable_script() = ScriptToProto(
+        c.script, 0, 0, i < models.size() ? models[i] : std::string());
+  }
+}
+
+v1::GazeTarget TargetToProto(const GazeTarget& target) {
+  GazeScript one;
+  one.targets = {target};
+  return ScriptToProto(one, 0).targets(0);
+}
+
 }  // namespace
+
+LiveBehaviourInput ToLiveBehaviourInput(const v1::LiveInput& proto) {
+  LiveBehaviourInput input;
+  input.add = AddToModel(proto);
+  input.events.reserve(proto.events_size());
+  for (const v1::LiveEvent& e : proto.events()) {
+    LiveBehaviourEvent event{.id = e.id()};
+    if (e.has_target()) event.target = TargetToModel(e.target());
+    if (e.has_turn()) {
+      LiveTurn turn{.start_s = e.turn().start_s(),
+                    .role = static_cast<Role>(e.turn().role())};
+      if (e.turn().has_conversation()) {
+        turn.conversation = ConversationToModel(e.turn().conversation());
+      }
+      event.turn = std::move(turn);
+    }
+    input.events.push_back(std::move(event));
+  }
+  input.remove.assign(proto.remove().begin(), proto.remove().end());
+  input.advance_to_s = proto.advance_to_s();
+  return input;
+}
+
+v1::LiveInput LiveBehaviourInputToProto(
+    const LiveBehaviourInput& input, const std::vector<std::string>& models) {
+  v1::LiveInput proto;
+  AddToProto(input.add, models, &proto);
+  for (const LiveBehaviourEvent& e : input.events) {
+    v1::LiveEvent* event = proto.add_events();
+    event->set_id(e.id);
+    if (e.target.has_value())
+      *event->mutable_target() = TargetToProto(*e.target);
+    if (e.turn.has_value()) {
+      v1::LiveTurn* turn = event->mutable_turn();
+      turn->set_start_s(e.turn->start_s);
+      turn->set_role(static_cast<v1::Role>(e.turn->role));
+      if (e.turn->conversation.has_value()) {
+        ConversationToProto(*e.turn->conversation,
+                            turn->mutable_conversation());
+      }
+    }
+  }
+  for (uint32_t id : input.remove) proto.add_remove(id);
+  proto.set_advance_to_s(input.advance_to_s);
+  return proto;
+}
 
 LiveInput ToModel(const v1::LiveInput& proto) {
   LiveInput input;
-  input.add.reserve(proto.add_size());
-  for (const v1::LiveCharacter& c : proto.add()) {
-    input.add.push_back(
-        {.id = c.id(), .start_s = c.start_s(), .script = ToModel(c.script())});
-  }
+  input.add = AddToModel(proto);
   input.events.reserve(proto.events_size());
   for (const v1::LiveEvent& e : proto.events()) {
     input.events.push_back({.id = e.id(), .target = TargetToModel(e.target())});
@@ -63,20 +164,11 @@ const std::string& LiveModelOf(const v1::LiveInput& proto, int i) {
 v1::LiveInput LiveInputToProto(const LiveInput& input,
                                const std::vector<std::string>& models) {
   v1::LiveInput proto;
-  for (size_t i = 0; i < input.add.size(); ++i) {
-    const LiveCharacter& c = input.add[i];
-    v1::LiveCharacter* add = proto.add_add();
-    add->set_id(c.id);
-    add->set_start_s(c.start_s);
-    *add->mutable_script() = ScriptToProto(
-        c.script, 0, 0, i < models.size() ? models[i] : std::string());
-  }
+  AddToProto(input.add, models, &proto);
   for (const LiveEvent& e : input.events) {
     v1::LiveEvent* event = proto.add_events();
     event->set_id(e.id);
-    GazeScript one;
-    one.targets = {e.target};
-    *event->mutable_target() = ScriptToProto(one, 0).targets(0);
+    *event->mutable_target() = TargetToProto(e.target);
   }
   for (uint32_t id : input.remove) proto.add_remove(id);
   proto.set_advance_to_s(input.advance_to_s);

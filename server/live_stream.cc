@@ -83,7 +83,7 @@ void LiveStream::Answer() {
     service_->CountRefusal(status);
     return FinishWith(status);
   }
-  LiveInput input = wire::ToModel(proto);
+  LiveBehaviourInput input = wire::ToLiveBehaviourInput(proto);
   for (size_t i = 0; i < input.add.size(); ++i) {
     const std::string& name = wire::LiveModelOf(proto, static_cast<int>(i));
     absl::StatusOr<const ModelTables*> tables = service_->models_->Find(name);

@@ -2,7 +2,8 @@
 // SPDX-License-Identifier: Apache-2.0
 //
 // LiveStream: the reactor of the Live RPC, a bidirectional stream that
-// holds one LiveSession (headeye/model/live.h). It keeps ClipStream's rules
+// holds one LiveBehaviourSession (headeye/behaviour/live.h: the model's
+// LiveSession with conversation turns). It keeps ClipStream's rules
 // (clip_stream.h), read and write taking turns:
 //  - the initial metadata goes out first and alone;
 //  - exactly one operation (initial metadata, a read or a write) is
@@ -29,7 +30,7 @@
 #include "absl/status/status.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
-#include "headeye/model/live.h"
+#include "headeye/behaviour/live.h"
 #include "proto/live_wire.h"
 #include "server/service.h"
 
@@ -68,7 +69,7 @@ class LiveStream final
   HeadEyeServiceImpl::StreamWatch watch_{context_};
   bool watched_ = false;
   std::string ended_by_ = "server";
-  LiveSession session_;
+  LiveBehaviourSession session_;
   grpc::ByteBuffer in_;
   grpc::ByteBuffer out_;
   wire::LiveOutputEncoder encoder_;

@@ -143,14 +143,14 @@ absl::Status Run(const CliOptions& options, const CommandEnv& env) {
       return absl::InvalidArgumentError(
           absl::StrCat("live: line ", number, ": ", s.message()));
     }
-    const LiveInput input = wire::ToModel(proto);
+    const LiveBehaviourInput input = wire::ToLiveBehaviourInput(proto);
     for (int i = 0; i < proto.add_size(); ++i) {
       const std::string& name = wire::LiveModelOf(proto, i);
       session->Add(input.add[i].id, input.add[i].start_s, input.add[i].script,
                    name.empty() ? model_name : name);
       if (absl::Status s = output.Added(input.add[i].id); !s.ok()) return s;
     }
-    for (const LiveEvent& e : input.events) session->LookAt(e.id, e.target);
+    for (const LiveBehaviourEvent& e : input.events) session->Send(e);
     for (uint32_t id : input.remove) session->Remove(id);
     const absl::Status s = session->Advance(
         input.advance_to_s, [&](uint32_t id, absl::Span<const Frame> frames) {

@@ -35,6 +35,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "grpcpp/channel.h"
+#include "headeye/behaviour/live.h"
 #include "headeye/client/remote.h"
 #include "headeye/model/frame.h"
 #include "headeye/model/live.h"
@@ -58,8 +59,14 @@ class LiveSession {
   // "add[i].script.model").
   void Add(uint32_t id, double start_s, const GazeScript& script,
            const std::string& model = "");
-  // A new target for character `id`, onset_s on its own clock.
+  // A new target for character `id`, onset_s on its own clock (ending its
+  // conversation at onset_s, if one runs).
   void LookAt(uint32_t id, const GazeTarget& target);
+  // A conversation turn of character `id` (headeye/behaviour/live.h).
+  void StartTurn(uint32_t id, const LiveTurn& turn);
+  // Any event as it is (exactly one of target and turn, else the Advance
+  // is refused naming "events[i]").
+  void Send(const LiveBehaviourEvent& event);
   void Remove(uint32_t id);
 
   // Sends the queued changes with the clock at `clock_s` and delivers the
@@ -77,7 +84,7 @@ class LiveSession {
   // Every input this session sent, in order, each with its add[i]'s model
   // names: the queued changes and the clock of each Advance, the last one
   // possibly unanswered (answered_all() false).
-  const std::vector<LiveInput>& history() const { return history_; }
+  const std::vector<LiveBehaviourInput>& history() const { return history_; }
   const std::vector<std::vector<std::string>>& history_models() const {
     return history_models_;
   }
@@ -98,15 +105,15 @@ class LiveSession {
  protected:
   // Sends `input` (with `models`, add[i]'s model names) and delivers the
   // answer to `sink`.
-  virtual absl::Status Exchange(const LiveInput& input,
+  virtual absl::Status Exchange(const LiveBehaviourInput& input,
                                 const std::vector<std::string>& models,
                                 const LiveFrameSink& sink) = 0;
 
  private:
   absl::Status failed_;
-  LiveInput pending_;
+  LiveBehaviourInput pending_;
   std::vector<std::string> pending_models_;
-  std::vector<LiveInput> history_;
+  std::vector<LiveBehaviourInput> history_;
   std::vector<std::vector<std::string>> history_models_;
   bool answered_all_ = true;
 };
