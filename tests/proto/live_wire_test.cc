@@ -92,5 +92,50 @@ TEST(LiveInputWireTest, RoundTripThroughTheModel) {
   EXPECT_EQ(back.advance_to_s, 1.25);
 }
 
+TEST(LiveInputWireTest, TurnsRoundTripAsTheyAre) {
+  Conversation talk;
+  talk.partner_eyes = {0.25, 0.1, 1.5};
+  talk.speaking_face_share = 0.4;
+  talk.turn_aversion_chance = 0.7;
+  LiveBehaviourInput input;
+  input.events = {
+      {.id = 3, .target = GazeTarget{.onset_s = 2.0, .yaw_deg = -30.0}},
+      {.id = 3,
+       .turn =
+           LiveTurn{
+               .start_s = 2.5, .role = Role::kSpeaking, .conversation = talk}},
+      {.id = 4, .turn = LiveTurn{.start_s = 3.0, .role = Role::kListening}},
+      {.id = 5},
+      {.id = 6,
+       .target = GazeTarget{.onset_s = 1.0},
+       .turn = LiveTurn{.start_s = 1.0, .role = static_cast<Role>(7)}},
+  };
+  input.advance_to_s = 1.25;
+  const v1::LiveInput proto = LiveBehaviourInputToProto(input);
+  EXPECT_TRUE(proto.events(1).turn().has_conversation());
+  EXPECT_FALSE(proto.events(2).turn().has_conversation());
+  EXPECT_FALSE(proto.events(3).has_target());
+  EXPECT_FALSE(proto.events(3).has_turn());
+  const LiveBehaviourInput back = ToLiveBehaviourInput(proto);
+  ASSERT_EQ(back.events.size(), 5u);
+  EXPECT_EQ(back.events[0].target->yaw_deg, -30.0);
+  EXPECT_FALSE(back.events[0].turn.has_value());
+  const LiveTurn& t = *back.events[1].turn;
+  EXPECT_EQ(t.start_s, 2.5);
+  EXPECT_EQ(t.role, Role::kSpeaking);
+  ASSERT_TRUE(t.conversation.has_value());
+  EXPECT_EQ(t.conversation->partner_eyes.x_m, 0.25);
+  EXPECT_EQ(t.conversation->speaking_face_share, 0.4);
+  EXPECT_EQ(t.conversation->turn_aversion_chance, 0.7);
+  EXPECT_TRUE(t.conversation->turns.empty());
+  EXPECT_FALSE(back.events[1].target.has_value());
+  EXPECT_FALSE(back.events[2].turn->conversation.has_value());
+  EXPECT_FALSE(back.events[3].target.has_value());
+  EXPECT_FALSE(back.events[3].turn.has_value());
+  EXPECT_TRUE(back.events[4].target.has_value());
+  EXPECT_EQ(static_cast<int>(back.events[4].turn->role), 7);
+  EXPECT_EQ(back.advance_to_s, 1.25);
+}
+
 }  // namespace
 }  // namespace headeye::wire

@@ -19,11 +19,14 @@
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "headeye/behaviour/behaviour.h"
+#include "headeye/behaviour/live.h"
 #include "headeye/client/live.h"
 #include "headeye/client/remote.h"
 #include "headeye/model/live.h"
@@ -534,6 +537,175 @@ TEST(LiveShutdownTest, ASessionLostWithItsServerIsRebuiltLocally) {
   ASSERT_TRUE(local->Rebuild(*session, got.Sink()).ok());
   ExpectSameFrames(got, expected);
   EXPECT_EQ(got.frames[3].size(), 49u);
+}
+
+// --- Conversation turns ------------------------------------------------------
+
+// Turns alternating from 0.5 s, 1-8 s long, until `until_s`.
+std::vector<Turn> RandomTurns(uint64_t seed, double until_s) {
+  TestRandom r(seed);
+  std::vector<Turn> turns;
+  Role role = Role::kListening;
+  for (double t = 0.5; t < until_s; t += r.Uniform(1.0, 8.0)) {
+    turns.push_back({t, role});
+    role = role == Role::kSpeaking ? Role::kListening : Role::kSpeaking;
+  }
+  return turns;
+}
+
+// Three characters in conversations over the real binary: the remote
+// session's frames equal the local one's, and for the two whose turns
+// arrive 2-6 s ahead, SynthesizeBehaviour's on the equivalent request
+// (the third hears every turn 0.3 s before it starts).
+TEST_F(LiveServiceTest, ConversationTurnsRemoteEqualsLocalEqualsBehaviour) {
+  std::unique_ptr<LiveSession> remote = Remote(*server_);
+  ASSERT_NE(remote, nullptr);
+  std::unique_ptr<LiveSession> local = client::MakeLocalLiveSession();
+  const std::vector<LiveSession*> both = {remote.get(), local.get()};
+  Collected from_remote, from_local;
+  struct Talker {
+    uint32_t id;
+    double lead_s;
+    GazeScript script;
+    Conversation talk = {};
+    size_t sent = 0;
+  };
+  std::vector<Talker> talkers;
+  const SynthesisMode modes[] = {SynthesisMode::kNatural, SynthesisMode::kPaper,
+                                 SynthesisMode::kNatural};
+  for (uint32_t id = 1; id <= 3; ++id) {
+    Talker t{.id = id,
+             .lead_s = id == 3 ? 0.3 : 2.0 + id,
+             .script = Script(modes[id - 1], true, 60.0, 40 + id)};
+    t.talk.partner_eyes = {0.1 * id, 0.08, 1.2};
+    t.talk.turns = RandomTurns(id, 30.0);
+    for (LiveSession* s : both) s->Add(id, 0.0, t.script);
+    talkers.push_back(t);
+  }
+  for (int tick = 1; tick <= 12 * 60; ++tick) {
+    const double clock = tick / 60.0;
+    for (Talker& t : talkers) {
+      while (t.sent < t.talk.turns.size() &&
+             t.talk.turns[t.sent].start_s - t.lead_s <= clock) {
+        LiveTurn turn{.start_s = t.talk.turns[t.sent].start_s,
+                      .role = t.talk.turns[t.sent].role};
+        if (t.sent == 0) {
+          turn.conversation = t.talk;
+          turn.conversation->turns.clear();
+        }
+        for (LiveSession* s : both) s->StartTurn(t.id, turn);
+        ++t.sent;
+      }
+    }
+    ASSERT_TRUE(remote->Advance(clock, from_remote.Sink()).ok());
+    ASSERT_TRUE(local->Advance(clock, from_local.Sink()).ok());
+  }
+  EXPECT_TRUE(remote->Close().ok());
+  ExpectSameFrames(from_remote, from_local);
+  if (HasFatalFailure()) return;
+  auto stub = server_->NewStub();
+  for (const Talker& t : talkers) {
+    if (t.lead_s < kTurnNoticeS) continue;
+    SCOPED_TRACE(t.id);
+    GazeScript script = t.script;
+    script.end_time_s = kLiveEndTimeS;
+    v1::BehaviourRequest request;
+    *request.mutable_script() = wire::ScriptToProto(script, 0, 256);
+    v1::BehaviourSpan* span = request.add_spans();
+    span->set_start_s(t.talk.turns[0].start_s);
+    span->set_end_s(kLiveEndTimeS);
+    v1::Conversation* c = span->mutable_conversation();
+    c->mutable_partner_eyes()->set_x_m(t.talk.partner_eyes.x_m);
+    c->mutable_partner_eyes()->set_y_m(t.talk.partner_eyes.y_m);
+    c->mutable_partner_eyes()->set_z_m(t.talk.partner_eyes.z_m);
+    for (const Turn& turn : t.talk.turns) {
+      v1::Turn* u = c->add_turns();
+      u->set_start_s(turn.start_s);
+      u->set_role(static_cast<v1::Role>(turn.role));
+    }
+    const std::vector<Frame>& frames = from_remote.frames[t.id];
+    ASSERT_EQ(frames.size(), 12u * 60u + 1u);
+    grpc::ClientContext context;
+    auto reader = stub->SynthesizeBehaviour(&context, request);
+    v1::FrameChunk chunk;
+    size_t i = 0;
+    while (i < frames.size() && reader->Read(&chunk)) {
+      for (const v1::HeadEyeFrame& f : chunk.frames()) {
+        if (i == frames.size()) break;
+        absl::StatusOr<Frame> frame = wire::FrameFromProto(f);
+        ASSERT_TRUE(frame.ok());
+        ASSERT_TRUE(FramesIdentical(*frame, frames[i])) << "frame " << i;
+        ++i;
+      }
+    }
+    context.TryCancel();
+    reader->Finish();
+    EXPECT_EQ(i, frames.size());
+  }
+}
+
+// The turns' error rows over the wire: code and field trailer.
+TEST_F(LiveServiceTest, TurnErrorRowsOverTheWire) {
+  const GazeScript base = Script(SynthesisMode::kNatural, true, 60.0, 3);
+  Conversation talk;
+  talk.partner_eyes = {0.0, 0.1, 1.5};
+  Conversation with_turns = talk;
+  with_turns.turns = {{2.0, Role::kListening}};
+  Conversation too_near = talk;
+  too_near.partner_eyes = {0.0, 0.1, 0.2};
+  const auto turn = [](double start, Role role, std::optional<Conversation> c) {
+    return LiveBehaviourEvent{
+        .id = 1,
+        .turn = LiveTurn{.start_s = start, .role = role, .conversation = c}};
+  };
+  struct Row {
+    const char* name;
+    std::vector<LiveBehaviourEvent> events;
+    const char* field;
+  };
+  const std::vector<Row> rows = {
+      {"neither target nor turn", {{.id = 1}}, "events[0]"},
+      {"both",
+       {{.id = 1,
+         .target = GazeTarget{.onset_s = 2.0},
+         .turn = LiveTurn{.start_s = 2.0, .role = Role::kListening}}},
+       "events[0]"},
+      {"a turn in the past",
+       {turn(0.5, Role::kListening, talk)},
+       "events[0].turn.start_s"},
+      {"no role", {turn(2.0, Role::kUnspecified, talk)}, "events[0].turn.role"},
+      {"no conversation running",
+       {turn(2.0, Role::kListening, std::nullopt)},
+       "events[0].turn.conversation"},
+      {"a conversation with turns",
+       {turn(2.0, Role::kListening, with_turns)},
+       "events[0].turn.conversation.turns"},
+      {"a partner too near",
+       {turn(2.0, Role::kListening, too_near)},
+       "events[0].turn.conversation.partner_eyes"},
+      {"the second turn not after the first",
+       {turn(2.0, Role::kListening, talk),
+        turn(2.0, Role::kSpeaking, std::nullopt)},
+       "events[1].turn.start_s"},
+  };
+  auto stub = server_->NewStub();
+  for (const Row& row : rows) {
+    SCOPED_TRACE(row.name);
+    RawSession s(*stub);
+    LiveInput first{.add = {{.id = 1, .start_s = 0.0, .script = base}},
+                    .advance_to_s = 1.0};
+    ASSERT_TRUE(s.stream->Write(wire::LiveInputToProto(first)));
+    v1::LiveOutput out;
+    ASSERT_TRUE(s.stream->Read(&out));
+    ASSERT_EQ(out.characters_size(), 1);
+    s.stream->Write(wire::LiveBehaviourInputToProto(
+        {.events = row.events, .advance_to_s = 1.5}));
+    EXPECT_FALSE(s.stream->Read(&out));
+    const grpc::Status status = s.stream->Finish();
+    EXPECT_EQ(status.error_code(), grpc::INVALID_ARGUMENT)
+        << status.error_message();
+    EXPECT_EQ(TrailerField(s.context), row.field) << status.error_message();
+  }
 }
 
 }  // namespace
