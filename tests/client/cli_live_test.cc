@@ -8,6 +8,7 @@
 // a character; a bad line is refused naming its line and field, with the
 // frames written before it kept.
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -112,6 +113,48 @@ TEST(CliLiveTest, ABadLineIsRefusedNamingItAndTheFramesBeforeStay) {
   const SubprocessResult lax = Live({"--local"}, "{\"advance_to_s\": 1,}\n");
   EXPECT_EQ(lax.exit_code, 2);
   EXPECT_THAT(lax.stderr_text, HasSubstr("line 1"));
+}
+
+// The first `n` comma-separated fields of each line of `csv` after its
+// header.
+std::string Columns(const std::string& csv, int n) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    size_t end = 0;
+    for (int i = 0; i < n && end != std::string::npos; ++i) {
+      end = line.find(',', end == 0 ? 0 : end + 1);
+    }
+    out += line.substr(0, end) + "\n";
+  }
+  return out;
+}
+
+// The example's conversation, its turns sent 1.5 s ahead or more: local =
+// remote = `headeye behave` of the request it amounts to (the live CSV's
+// columns are the first twelve of behave's).
+TEST(CliLiveTest, TheConversationExampleIsItsBehaviour) {
+  const std::string example =
+      HEADEYE_SOURCE_DIR "/examples/behaviours/live-conversation.jsonl";
+  const SubprocessResult local = RunHeadeye({"live", example, "--local"});
+  ASSERT_EQ(local.exit_code, 0) << local.stderr_text;
+  ServerProcess server;
+  ASSERT_TRUE(server.Start());
+  const SubprocessResult remote =
+      RunHeadeye({"live", example, "--target", server.target()});
+  ASSERT_EQ(remote.exit_code, 0) << remote.stderr_text;
+  EXPECT_EQ(local.stdout_text, remote.stdout_text);
+  SubprocessOptions options;
+  options.stdin_data =
+      R"({"script": {"fps": 60, "mode": "SYNTHESIS_MODE_NATURAL", "blinks": true, "seed": "2026", "end_time_s": 12}, "spans": [{"start_s": 0.5, "end_s": 12, "conversation": {"partner_eyes": {"x_m": 0.15, "y_m": 0.12, "z_m": 1.3}, "turns": [{"start_s": 0.5, "role": "ROLE_LISTENING"}, {"start_s": 3.0, "role": "ROLE_SPEAKING"}, {"start_s": 6.5, "role": "ROLE_LISTENING"}, {"start_s": 9.0, "role": "ROLE_SPEAKING"}]}}]})";
+  const SubprocessResult behave =
+      RunHeadeye({"behave", "-", "--local"}, options);
+  ASSERT_EQ(behave.exit_code, 0) << behave.stderr_text;
+  const std::string expected = Columns(behave.stdout_text, 12);
+  ASSERT_EQ(std::count(expected.begin(), expected.end(), '\n'), 721);
+  EXPECT_EQ(RowsOf(local.stdout_text, "7"), expected)
+      << testing::FirstDifference(RowsOf(local.stdout_text, "7"), expected);
 }
 
 }  // namespace
