@@ -3,8 +3,8 @@
 
 #include "headeye/model/live.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -186,11 +186,33 @@ absl::Status Exhausted(const std::string& path, const std::string& message) {
 
 struct LiveSession::Impl {
   struct Character {
+    uint32_t id = 0;
     double start_s = 0.0;
     LiveClip clip;
     uint32_t next = 0;  // Frames taken.
+    // The clip's, kept here for the walk over every character each tick.
+    double fps = 0.0;
+    uint32_t frame_count = 0;
+    // Each tick takes the next frame or two: the lookups carry over, and
+    // frames are evaluated kAhead at a time (the plan's cache lines are
+    // then fetched once for several ticks). Frames [ahead_first,
+    // ahead_first + ahead.size()) are the clip's as it is: a new target
+    // clears them (it may change the frames from its onset on).
+    internal::ScriptCursor cursor;
+    std::vector<Frame> ahead;
+    uint32_t ahead_first = 0;
   };
-  std::map<uint32_t, Character> characters;
+  static constexpr uint32_t kAhead = 8;
+  // Sorted by id (the order frames are taken in): a tick walks them all,
+  // which a contiguous array does fastest; adding and removing are rare.
+  std::vector<Character> characters;
+
+  std::vector<Character>::iterator Find(uint32_t id) {
+    const auto it = std::lower_bound(
+        characters.begin(), characters.end(), id,
+        [](const Character& c, uint32_t key) { return c.id < key; });
+    return it != characters.end() && it->id == id ? it : characters.end();
+  }
   double clock_s = 0.0;
   bool started = false;
   size_t targets = 0;
@@ -199,8 +221,8 @@ struct LiveSession::Impl {
   // One past the last frame of `c` due at `clock`: frame i is due once
   // start_s + i / fps <= clock (i / fps is frame i's time_s, to the bit).
   static uint32_t DueEnd(const Character& c, double clock) {
-    const double fps = c.clip.fps();
-    const uint32_t n = c.clip.frame_count();
+    const double fps = c.fps;
+    const uint32_t n = c.frame_count;
     if (!(c.start_s <= clock)) return c.next;
     const auto due = [&](uint32_t i) {
       return c.start_s + static_cast<double>(i) / fps <= clock;
@@ -215,7 +237,7 @@ struct LiveSession::Impl {
 
   size_t Due(double clock) const {
     size_t total = 0;
-    for (const auto& [id, c] : characters) total += DueEnd(c, clock) - c.next;
+    for (const Character& c : characters) total += DueEnd(c, clock) - c.next;
     return total;
   }
 };
@@ -237,7 +259,7 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
   for (size_t i = 0; i < input.add.size(); ++i) {
     const LiveCharacter& a = input.add[i];
     const std::string at = absl::StrCat("add[", i, "]");
-    if (s.characters.count(a.id) != 0) {
+    if (s.Find(a.id) != s.characters.end()) {
       return Invalid(absl::StrCat(at, ".id"),
                      absl::StrCat(at, ".id ", a.id,
                                   " is already in the session (ids are "
@@ -271,18 +293,32 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
       return Renamed(clip.status(), "", absl::StrCat(at, ".script"), a.id);
     }
     s.targets += a.script.targets.size();
-    s.characters.emplace(a.id, Impl::Character{a.start_s, *std::move(clip)});
+    const double fps = clip->fps();
+    const uint32_t frame_count = clip->frame_count();
+    const auto at_id = std::lower_bound(
+        s.characters.begin(), s.characters.end(), a.id,
+        [](const Impl::Character& c, uint32_t key) { return c.id < key; });
+    s.characters.insert(at_id,
+                        Impl::Character{.id = a.id,
+                                        .start_s = a.start_s,
+                                        .clip = *std::move(clip),
+                                        .next = 0,
+                                        .fps = fps,
+                                        .frame_count = frame_count,
+                                        .cursor = {},
+                                        .ahead = {},
+                                        .ahead_first = 0});
   }
   for (size_t i = 0; i < input.events.size(); ++i) {
     const LiveEvent& e = input.events[i];
     const std::string at = absl::StrCat("events[", i, "]");
-    const auto it = s.characters.find(e.id);
+    const auto it = s.Find(e.id);
     if (it == s.characters.end()) {
       return Invalid(
           absl::StrCat(at, ".id"),
           absl::StrCat(at, ".id ", e.id, " is not a character of the session"));
     }
-    Impl::Character& c = it->second;
+    Impl::Character& c = *it;
     const double onset = e.target.onset_s;
     const std::string onset_path = absl::StrCat(at, ".target.onset_s");
     // Behaviour-spec 6.1: only the future may change. A frame at or after
@@ -310,16 +346,18 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
       return Renamed(st, absl::StrCat(kTargetsField, "[", k, "]"),
                      absl::StrCat(at, ".target"), e.id);
     }
+    c.cursor.ResetCache();
+    c.ahead.clear();
     ++s.targets;
   }
   for (size_t i = 0; i < input.remove.size(); ++i) {
-    const auto it = s.characters.find(input.remove[i]);
+    const auto it = s.Find(input.remove[i]);
     if (it == s.characters.end()) {
       const std::string at = absl::StrCat("remove[", i, "]");
       return Invalid(at, absl::StrCat(at, " ", input.remove[i],
                                       " is not a character of the session"));
     }
-    s.targets -= it->second.clip.target_count();
+    s.targets -= it->clip.target_count();
     s.characters.erase(it);
   }
   const double to = input.advance_to_s;
@@ -355,30 +393,45 @@ size_t LiveSession::TakeDue(
         visit) {
   Impl& s = *impl_;
   size_t total = 0;
-  for (auto it = s.characters.begin(); it != s.characters.end();) {
-    Impl::Character& c = it->second;
+  size_t kept = 0;
+  for (size_t i = 0; i < s.characters.size(); ++i) {
+    Impl::Character& c = s.characters[i];
     const uint32_t end = Impl::DueEnd(c, s.clock_s);
     if (end > c.next) {
       const uint32_t count = end - c.next;
-      if (s.scratch.size() < count) s.scratch.resize(count);
-      const absl::Span<Frame> frames(s.scratch.data(), count);
-      if (count == 1) {
-        frames[0] = c.clip.EvaluateFrame(c.next);
+      absl::Span<const Frame> frames;
+      if (c.next >= c.ahead_first &&
+          end - c.ahead_first <= static_cast<uint32_t>(c.ahead.size())) {
+        frames = absl::MakeConstSpan(c.ahead).subspan(c.next - c.ahead_first,
+                                                      count);
+      } else if (count >= Impl::kAhead) {
+        // A long step: straight into the scratch buffer.
+        if (s.scratch.size() < count) s.scratch.resize(count);
+        const absl::Span<Frame> out(s.scratch.data(), count);
+        internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next, out,
+                                       &c.cursor);
+        frames = out;
       } else {
-        c.clip.Evaluate(c.next, frames);
+        c.ahead.resize(std::min(Impl::kAhead, c.frame_count - c.next));
+        c.ahead_first = c.next;
+        internal::EvaluateScriptFrames(c.clip.impl_->plan, c.next,
+                                       absl::MakeSpan(c.ahead), &c.cursor);
+        frames = absl::MakeConstSpan(c.ahead).first(count);
       }
-      visit(it->first, frames);
+      visit(c.id, frames);
       c.next = end;
       total += count;
     }
     // Behaviour-spec 6.3: a character ends at its clip's end.
     if (c.next == c.clip.frame_count()) {
       s.targets -= c.clip.target_count();
-      it = s.characters.erase(it);
-    } else {
-      ++it;
+      continue;
     }
+    if (kept != i) s.characters[kept] = std::move(c);
+    ++kept;
   }
+  s.characters.erase(s.characters.begin() + static_cast<std::ptrdiff_t>(kept),
+                     s.characters.end());
   return total;
 }
 

@@ -55,13 +55,22 @@ void SoftLimitToOculomotorRange(const OculomotorRange& range, double width_deg,
   *pitch_deg *= scale;
 }
 
-bool InsideSoftLimitBand(const OculomotorRange& range, double width_deg,
-                         double yaw_deg, double pitch_deg) {
-  if (pitch_deg == 0.0) {
-    return std::fabs(yaw_deg) <= range.yaw_deg - width_deg;
-  }
+namespace pitch_internal {
+
+bool InsideSoftLimitBandExact(const OculomotorRange& range, double width_deg,
+                              double yaw_deg, double pitch_deg) {
   return OculomotorRadius(range, yaw_deg, pitch_deg) <=
          1.0 - width_deg / range.yaw_deg;
 }
+
+bool InsideWithMarginExact(const OculomotorRange& range, double yaw_deg,
+                           double pitch_deg, double margin_deg,
+                           double width_deg) {
+  return OculomotorRadius(range, yaw_deg, pitch_deg) +
+             margin_deg / std::min(range.yaw_deg, range.pitch_deg) <
+         1.0 - width_deg / range.yaw_deg;
+}
+
+}  // namespace pitch_internal
 
 }  // namespace headeye
