@@ -439,9 +439,12 @@ double LiveSession::clock_s() const { return impl_->clock_s; }
 size_t LiveSession::character_count() const { return impl_->characters.size(); }
 size_t LiveSession::target_count() const { return impl_->targets; }
 std::optional<uint32_t> LiveSession::frames_taken(uint32_t id) const {
-  const auto it = impl_->characters.find(id);
-  if (it == impl_->characters.end()) return std::nullopt;
-  return it->second.next;
+  const auto& characters = impl_->characters;
+  const auto it = std::lower_bound(
+      characters.begin(), characters.end(), id,
+      [](const Impl::Character& c, uint32_t key) { return c.id < key; });
+  if (it == characters.end() || it->id != id) return std::nullopt;
+  return it->next;
 }
 size_t LiveSession::frames_due() const { return impl_->Due(impl_->clock_s); }
 
