@@ -20,6 +20,7 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -183,6 +184,9 @@ absl::Status Close(PendingTurn& turn, double end_s, double c) {
 struct LiveBehaviourSession::Impl {
   LiveSession session;
   std::unordered_map<uint32_t, Character> characters;
+  // The ids that may be in a conversation (in id order, the order their
+  // targets are handed over in); the others are dropped as found.
+  std::set<uint32_t> talking;
   bool started = false;
   std::vector<LiveEvent> handing;
 
@@ -447,6 +451,7 @@ absl::Status LiveBehaviourSession::Apply(const LiveBehaviourInput& input) {
       if (absl::Status st = s.Turn(i, e.id, ch, *taken, *e.turn); !st.ok()) {
         return st;
       }
+      s.talking.insert(e.id);
       continue;
     }
     const double onset = e.target->onset_s;
@@ -475,18 +480,20 @@ absl::Status LiveBehaviourSession::Apply(const LiveBehaviourInput& input) {
   }
   const double to = input.advance_to_s;
   if (to >= clock && to <= kMaxLiveClockS) {
-    for (auto it = s.characters.begin(); it != s.characters.end();) {
-      Character& ch = it->second;
-      if (ch.turns.empty()) {
-        ++it;
+    for (auto it = s.talking.begin(); it != s.talking.end();) {
+      const uint32_t id = *it;
+      const auto c = s.characters.find(id);
+      if (c == s.characters.end() || c->second.turns.empty()) {
+        it = s.talking.erase(it);
         continue;
       }
-      if (!s.session.frames_taken(it->first).has_value()) {
+      if (!s.session.frames_taken(id).has_value()) {
         // Ended at its clip's end.
-        it = s.characters.erase(it);
+        s.characters.erase(c);
+        it = s.talking.erase(it);
         continue;
       }
-      if (absl::Status st = s.HandOver(it->first, ch, to, "advance_to_s");
+      if (absl::Status st = s.HandOver(id, c->second, to, "advance_to_s");
           !st.ok()) {
         return st;
       }
