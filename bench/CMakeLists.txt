@@ -1,4 +1,5 @@
 add_subdirectory(support)
 add_subdirectory(model)
+add_subdirectory(behaviour)
 add_subdirectory(service)
 add_subdirectory(fault)
