@@ -388,12 +388,14 @@ class TurnPlanner {
  public:
   TurnPlanner(const internal::ConversationShape& shape, uint64_t span_seed,
               absl::Span<const internal::TurnEnd> ends, double horizon_s,
-              internal::ConversationState* state, std::vector<GazeTarget>* out)
+              double keep_before_s, internal::ConversationState* state,
+              std::vector<GazeTarget>* out)
       : shape_(shape),
         draws_(span_seed, state->draws),
         ends_(ends),
         end_(ends.empty() ? kInfinity : ends.back().end_s),
         horizon_(horizon_s),
+        keep_before_(keep_before_s),
         state_(*state),
         out_(out) {}
 
@@ -454,6 +456,7 @@ class TurnPlanner {
       stopped_ = true;
       return;
     }
+    if (onset_s >= keep_before_) return;
     internal::Targets(out_).Point(onset_s, p, planned_s);
   }
 
@@ -578,6 +581,7 @@ class TurnPlanner {
   const absl::Span<const internal::TurnEnd> ends_;
   const double end_;
   const double horizon_;
+  const double keep_before_;
   internal::ConversationState& state_;
   std::vector<GazeTarget>* const out_;
   int role_ = 0;
@@ -809,7 +813,7 @@ absl::StatusOr<GazeScript> ExpandBehaviour(const BehaviourRequest& request,
         internal::PlanConversationTurn(
             shape, span_seed, c->turns[j].role == Role::kSpeaking,
             c->turns[j].start_s, ends, std::numeric_limits<double>::infinity(),
-            &state, &script.targets);
+            std::numeric_limits<double>::infinity(), &state, &script.targets);
       }
     } else {
       internal::Draws draws(span_seed, 0);
@@ -900,9 +904,10 @@ ConversationShape MakeConversationShape(const Conversation& c,
 bool PlanConversationTurn(const ConversationShape& shape, uint64_t span_seed,
                           bool speaking, double start_s,
                           absl::Span<const TurnEnd> ends, double horizon_s,
-                          ConversationState* state,
+                          double keep_before_s, ConversationState* state,
                           std::vector<GazeTarget>* out) {
-  return TurnPlanner(shape, span_seed, ends, horizon_s, state, out)
+  return TurnPlanner(shape, span_seed, ends, horizon_s, keep_before_s, state,
+                     out)
       .Plan(speaking, start_s);
 }
 

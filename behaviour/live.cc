@@ -118,12 +118,15 @@ struct PendingTurn {
   // The end as learnt; the last one the turn's (the clip's end until the
   // next turn or a target brings it forward).
   std::vector<internal::TurnEnd> ends;
-  // The plan from start_s, every target before horizon_s; the first
-  // `handed` are in the character's clip.
+  // The plan from start_s, every target before covered_s (infinite: all);
+  // the first `handed` are in the character's clip.
   std::vector<GazeTarget> planned;
   size_t handed = 0;
-  double horizon_s = -kInfinity;
-  bool complete = false;  // Planned to its end; at_end is then its state.
+  double covered_s = -kInfinity;
+  // Its end is its own (a next turn or a target gave it), and at_end its
+  // state there once `complete`.
+  bool closed = false;
+  bool complete = false;
   internal::ConversationState at_end;
 };
 
@@ -140,14 +143,16 @@ struct Character {
   size_t conversations = 0;  // Begun (and not dropped): the next one's span.
 };
 
-// Plans `turn` anew from its start up to `horizon_s`; the targets handed
-// over must come out the same.
-absl::Status Replan(PendingTurn& turn, double horizon_s) {
+// Plans `turn` anew from its start, keeping its targets before
+// `covered_s` (and to its end when closed, for its state there); the
+// targets handed over must come out the same.
+absl::Status Replan(PendingTurn& turn, double covered_s) {
   internal::ConversationState state = turn.at_start;
   std::vector<GazeTarget> planned;
+  const bool to_end = turn.closed && !turn.complete;
   const bool complete = internal::PlanConversationTurn(
       *turn.shape, turn.span_seed, turn.speaking, turn.start_s, turn.ends,
-      horizon_s, &state, &planned);
+      to_end ? kInfinity : covered_s, covered_s, &state, &planned);
   bool same = planned.size() >= turn.handed;
   for (size_t k = 0; same && k < turn.handed; ++k) {
     same = SameTarget(planned[k], turn.planned[k]);
@@ -157,9 +162,11 @@ absl::Status Replan(PendingTurn& turn, double horizon_s) {
         "a conversation's new plan changed a target already handed over");
   }
   turn.planned = std::move(planned);
-  turn.complete = complete;
-  turn.horizon_s = complete ? kInfinity : horizon_s;
-  if (complete) turn.at_end = state;
+  turn.covered_s = covered_s >= turn.ends.back().end_s ? kInfinity : covered_s;
+  if (complete && !turn.complete) {
+    turn.complete = true;
+    turn.at_end = state;
+  }
   return absl::OkStatus();
 }
 
@@ -176,7 +183,9 @@ absl::Status Close(PendingTurn& turn, double end_s, double c) {
       {.known_s = known,
        .end_s = end_s,
        .back_by_s = std::max(end_s - internal::kLookBackS, known)});
-  return Replan(turn, kInfinity);
+  turn.closed = true;
+  turn.complete = false;
+  return Replan(turn, turn.covered_s);
 }
 
 }  // namespace
@@ -197,20 +206,20 @@ struct LiveBehaviourSession::Impl {
                        double until_s, bool* more) {
     for (;;) {
       if (turn.handed == turn.planned.size()) {
-        if (turn.complete) return absl::OkStatus();
-        // Everything before the horizon is planned.
-        if (ch.start_s + turn.horizon_s > until_s) {
+        if (turn.covered_s == kInfinity) return absl::OkStatus();
+        // Everything before covered_s is planned.
+        if (ch.start_s + turn.covered_s > until_s) {
           *more = false;
           return absl::OkStatus();
         }
-        double horizon = kInfinity;
+        double cover = kInfinity;
         if (std::isfinite(until_s)) {
-          horizon = std::max(until_s - ch.start_s + kPlanAheadS,
-                             std::isfinite(turn.horizon_s)
-                                 ? 2.0 * turn.horizon_s - turn.start_s
-                                 : -kInfinity);
+          cover = std::max(until_s - ch.start_s + kPlanAheadS,
+                           std::isfinite(turn.covered_s)
+                               ? 2.0 * turn.covered_s - turn.start_s
+                               : -kInfinity);
         }
-        if (absl::Status s = Replan(turn, horizon); !s.ok()) return s;
+        if (absl::Status s = Replan(turn, cover); !s.ok()) return s;
         continue;
       }
       const GazeTarget& next = turn.planned[turn.handed];

@@ -113,16 +113,16 @@ inline TurnEnd EndKnownAhead(double end_s) {
 // Plans the turn from `start_s` with `state` as it is at the start, the
 // end learnt as `ends` says (in the order learnt, known_s increasing; the
 // turn ends at ends.back().end_s; a decision at time x reads the last end
-// with known_s <= x, none before the first), appending its targets to
-// `out` (onsets in [start_s, the end), increasing). Stops at the first
-// target with onset >= horizon_s, which is left out: returns false, and
-// `state` is then no turn's. Otherwise returns true with `state` as it is
-// at the turn's end. The targets before the horizon are those of any
-// later horizon.
+// with known_s <= x, none before the first), appending to `out` its
+// targets with onsets before keep_before_s (onsets in [start_s, the end),
+// increasing). Stops at the first target with onset >= horizon_s: returns
+// false, and `state` is then no turn's. Otherwise returns true with
+// `state` as it is at the turn's end. The targets before a horizon are
+// those of any later horizon.
 bool PlanConversationTurn(const ConversationShape& shape, uint64_t span_seed,
                           bool speaking, double start_s,
                           absl::Span<const TurnEnd> ends, double horizon_s,
-                          ConversationState* state,
+                          double keep_before_s, ConversationState* state,
                           std::vector<GazeTarget>* out);
 
 // A conversation's partner_eyes and tunable fields (not its turns), the

@@ -585,6 +585,38 @@ TEST(LiveBehaviourTest, TurnsKnownAheadGiveExpandBehavioursFramesBitForBit) {
   EXPECT_GT(ended_by_target, 5u);
 }
 
+// A turn sent 15 minutes ahead: the turn it closes is planned to its end
+// for the state there, its targets kept only a little past the clock.
+TEST(LiveBehaviourTest, ATurnFarAheadIsPlannedAsTheClockReachesIt) {
+  CharacterPlan p;
+  p.id = 1;
+  p.add = {.id = 1, .script = NaturalScript()};
+  p.add.script.end_time_s = 1000.0;
+  Conversation talk = Talk();
+  talk.turns = {{0.5, Role::kSpeaking}, {900.0, Role::kListening}};
+  p.spans = {{.start_s = 0.5, .end_s = 1000.0, .kind = talk}};
+  LiveBehaviourSession session;
+  ASSERT_TRUE(session
+                  .Apply({.add = {p.add},
+                          .events = {TurnEvent(1, 0.5, Role::kSpeaking, Talk()),
+                                     TurnEvent(1, 900.0, Role::kListening)}})
+                  .ok());
+  Taken taken;
+  for (double clock = 0.1; clock <= 30.0; clock += 0.1) {
+    ASSERT_TRUE(session.Apply({.advance_to_s = clock}).ok());
+    taken.Take(session);
+  }
+  // The clip holds the targets up to the clock only.
+  EXPECT_LT(session.target_count(), 80u);
+  absl::StatusOr<Clip> clip = Clip::Make(Equivalent(p));
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  const std::vector<Frame>& got = taken.frames[1];
+  ASSERT_GT(got.size(), 1700u);
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_TRUE(FramesIdentical(clip->EvaluateFrame(i), got[i])) << i;
+  }
+}
+
 TEST(LiveBehaviourTest, LateTurnsAreTakenAndTheFramesDependOnlyOnTheInputs) {
   for (uint64_t seed = 100; seed < 106; ++seed) {
     SCOPED_TRACE(seed);
