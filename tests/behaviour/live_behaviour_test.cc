@@ -617,6 +617,56 @@ TEST(LiveBehaviourTest, ATurnFarAheadIsPlannedAsTheClockReachesIt) {
   }
 }
 
+// A character removed mid-conversation and its id added again: the new one
+// starts afresh (its first conversation span 0 again).
+TEST(LiveBehaviourTest, AnIdAddedAgainStartsAfresh) {
+  LiveBehaviourSession session;
+  Taken first;
+  ASSERT_TRUE(
+      session
+          .Apply({.add = {{.id = 1, .script = NaturalScript()}},
+                  .events = {TurnEvent(1, 0.5, Role::kSpeaking, Talk())},
+                  .advance_to_s = 2.0})
+          .ok());
+  first.Take(session);
+  ASSERT_TRUE(session.Apply({.remove = {1}, .advance_to_s = 3.0}).ok());
+  const absl::Status gone = session.Apply(
+      {.events = {TurnEvent(1, 4.0, Role::kListening)}, .advance_to_s = 3.0});
+  EXPECT_EQ(FieldOf(gone), "events[0].id") << gone;
+  LiveBehaviourSession again;
+  ASSERT_TRUE(
+      again
+          .Apply({.add = {{.id = 1, .script = NaturalScript()}},
+                  .events = {TurnEvent(1, 0.5, Role::kSpeaking, Talk())},
+                  .advance_to_s = 2.0})
+          .ok());
+  ASSERT_TRUE(again.Apply({.remove = {1}, .advance_to_s = 3.0}).ok());
+  CharacterPlan p;
+  p.add = {.id = 1, .start_s = 3.0, .script = NaturalScript()};
+  Conversation talk = Talk();
+  talk.turns = {{1.0, Role::kListening}, {4.0, Role::kSpeaking}};
+  p.spans = {{.start_s = 1.0, .end_s = kLiveEndTimeS, .kind = talk}};
+  Taken taken;
+  ASSERT_TRUE(
+      again
+          .Apply({.add = {p.add},
+                  .events = {TurnEvent(1, 1.0, Role::kListening, Talk()),
+                             TurnEvent(1, 4.0, Role::kSpeaking)},
+                  .advance_to_s = 3.0})
+          .ok());
+  for (double clock = 3.25; clock <= 12.0; clock += 0.25) {
+    ASSERT_TRUE(again.Apply({.advance_to_s = clock}).ok());
+    taken.Take(again);
+  }
+  absl::StatusOr<Clip> clip = Clip::Make(Equivalent(p));
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  const std::vector<Frame>& got = taken.frames[1];
+  ASSERT_EQ(got.size(), 9u * 60u + 1u);
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_TRUE(FramesIdentical(clip->EvaluateFrame(i), got[i])) << i;
+  }
+}
+
 TEST(LiveBehaviourTest, LateTurnsAreTakenAndTheFramesDependOnlyOnTheInputs) {
   for (uint64_t seed = 100; seed < 106; ++seed) {
     SCOPED_TRACE(seed);
