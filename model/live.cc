@@ -310,18 +310,18 @@ absl::Status LiveSession::Apply(const LiveInput& input) {
     const auto at_id = std::lower_bound(
         s.characters.begin(), s.characters.end(), a.id,
         [](const Impl::Character& c, uint32_t key) { return c.id < key; });
-    const auto added = s.characters.insert(at_id,
-                        Impl::Character{.id = a.id,
-                                        .start_s = a.start_s,
-                                        .clip = *std::move(clip),
-                                        .next = 0,
-                                        .fps = fps,
-                                        .frame_count = frame_count,
-                                        .next_due_s = 0.0,
-                                        .after_due_s = 0.0,
-                                        .cursor = {},
-                                        .ahead = {},
-                                        .ahead_first = 0});
+    const auto added =
+        s.characters.insert(at_id, Impl::Character{.id = a.id,
+                                                   .start_s = a.start_s,
+                                                   .clip = *std::move(clip),
+                                                   .next = 0,
+                                                   .fps = fps,
+                                                   .frame_count = frame_count,
+                                                   .next_due_s = 0.0,
+                                                   .after_due_s = 0.0,
+                                                   .cursor = {},
+                                                   .ahead = {},
+                                                   .ahead_first = 0});
     added->SetNext(0);
   }
   for (size_t i = 0; i < input.events.size(); ++i) {
@@ -417,8 +417,8 @@ size_t LiveSession::TakeDue(
       absl::Span<const Frame> frames;
       if (c.next >= c.ahead_first &&
           end - c.ahead_first <= static_cast<uint32_t>(c.ahead.size())) {
-        frames = absl::MakeConstSpan(c.ahead).subspan(c.next - c.ahead_first,
-                                                      count);
+        frames =
+            absl::MakeConstSpan(c.ahead).subspan(c.next - c.ahead_first, count);
       } else if (count >= Impl::kAhead) {
         // A long step: straight into the scratch buffer.
         if (s.scratch.size() < count) s.scratch.resize(count);

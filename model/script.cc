@@ -815,12 +815,12 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
 // of every part EvaluateShift reads in `mode`.
 double SettledTime(const ShiftPlan& s, SynthesisMode mode) {
   if (s.pursuit != nullptr) return kInfinity;
-  double t = std::max({s.head_movement.end_s, s.eye_saccade.end_s,
-                       s.eye_vor.end_s});
+  double t =
+      std::max({s.head_movement.end_s, s.eye_saccade.end_s, s.eye_vor.end_s});
   if (mode == SynthesisMode::kNatural) {
     const NaturalShiftPlan& n = s.natural;
-    t = std::max({t, n.desired_gaze.end_s, n.gaze_motion_end_s,
-                  n.head_motion_end_s});
+    t = std::max(
+        {t, n.desired_gaze.end_s, n.gaze_motion_end_s, n.head_motion_end_s});
     if (n.head_braking) t = std::max(t, n.head_brake_s);
     if (n.gaze_braking) t = std::max(t, n.gaze_brake_s);
     if (n.width_blend) t = std::max(t, n.width_blend_s);
@@ -845,8 +845,8 @@ void SettleShift(SynthesisMode mode, const OculomotorRange& range,
 // EvaluateShift, from the settled values once tau >= settled_s: the same
 // bits.
 inline void EvaluateSettling(const ShiftPlan& s, SynthesisMode mode,
-                             const OculomotorRange& range, double tau,
-                             Frame* f, double* free_eye) {
+                             const OculomotorRange& range, double tau, Frame* f,
+                             double* free_eye) {
   if (!(tau >= s.settled_s)) {
     EvaluateShift(s, mode, range, tau, f, free_eye);
     return;
@@ -874,9 +874,9 @@ inline void EvaluateSettling(const ShiftPlan& s, SynthesisMode mode,
       free_eye[4] = s.settled_width_deg;
     }
   } else {
-    free_eye[2] =
-        InsideWithMargin(range, free_eye[0], free_eye[1], margin, 0.0) ? 2.0
-                                                                       : 0.0;
+    free_eye[2] = InsideWithMargin(range, free_eye[0], free_eye[1], margin, 0.0)
+                      ? 2.0
+                      : 0.0;
   }
 }
 
@@ -1072,8 +1072,8 @@ inline void EvaluateScript(const internal::ScriptPlanData& plan, double t,
       free_eye[2] = plan.space.shifts[cursor->shift].max_correction_deg;
       if (micro) free_eye[2] += std::fabs(o.p[0]) + std::fabs(o.p[1]);
     }
-    EvaluateSettling(s, plan.script.mode, plan.oculomotor_range,
-                     t - s.onset_s, f, clamp_eyes ? free_eye : nullptr);
+    EvaluateSettling(s, plan.script.mode, plan.oculomotor_range, t - s.onset_s,
+                     f, clamp_eyes ? free_eye : nullptr);
     if (micro) {
       f->eye_yaw_deg += o.p[0];
       f->eye_pitch_deg += o.p[1];

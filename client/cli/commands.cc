@@ -77,10 +77,9 @@ const std::vector<Command>& Commands() {
        "--life make it the one-target script with blinks or NATURAL's life,\n"
        "--target-position the one-target script looking at a point (metres,\n"
        "body frame), each eye fixating it (and the script's columns)",
-       WithBackEnd(WithOutput({"--angle", "--target-position",
-                               "--display-time", "--fps", "--mode",
-                               "--start-frame", "--blinks", "--life",
-                               "--seed"})),
+       WithBackEnd(WithOutput({"--angle", "--target-position", "--display-time",
+                               "--fps", "--mode", "--start-frame", "--blinks",
+                               "--life", "--seed"})),
        [](const CliOptions& o, const CommandEnv& e) {
          return RunClientCommand(o, e, &SynthOptionsFrom, &RunSynth);
        }},

@@ -309,9 +309,9 @@ TEST(CliScriptTest, SynthTargetPositionIsTheOneTargetPointScript) {
       "position": {"x_m": 0.12, "y_m": 0.05, "z_m": 0.4}}]})"));
   const SubprocessResult script = RunHeadeye({"script", file, "--local"});
   ASSERT_TRUE(script.ok()) << script.Describe();
-  const SubprocessResult synth = RunHeadeye(
-      {"synth", "--local", "--target-position=0.12,0.05,0.4",
-       "--display-time=2", "--fps=60", "--mode=natural"});
+  const SubprocessResult synth =
+      RunHeadeye({"synth", "--local", "--target-position=0.12,0.05,0.4",
+                  "--display-time=2", "--fps=60", "--mode=natural"});
   ASSERT_TRUE(synth.ok()) << synth.Describe();
   EXPECT_EQ(synth.stdout_text, script.stdout_text);
   const Csv csv = ParseCsv(synth.stdout_text);
@@ -319,8 +319,9 @@ TEST(CliScriptTest, SynthTargetPositionIsTheOneTargetPointScript) {
   const size_t last = csv.rows.size() - 1;
   // At 0.4 m the eyes converge: the left eye (+X side) turns right of the
   // right eye's line, by several degrees.
-  EXPECT_GT(csv.At(last, "right_eye_yaw_deg") - csv.At(last, "left_eye_yaw_deg"),
-            5.0);
+  EXPECT_GT(
+      csv.At(last, "right_eye_yaw_deg") - csv.At(last, "left_eye_yaw_deg"),
+      5.0);
   EXPECT_NEAR(csv.At(last, "fixation_distance_m"), 0.33, 0.05);
 }
 

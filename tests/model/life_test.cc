@@ -408,8 +408,8 @@ TEST(LifeMicrosaccadeTest, PointTargetsEyesMoveDuringTheFixation) {
     const double vergence = f.left_eye_yaw_deg - f.right_eye_yaw_deg;
     vergence_lo = std::min(vergence_lo, vergence);
     vergence_hi = std::max(vergence_hi, vergence);
-    ASSERT_NEAR(f.eye_yaw_deg,
-                (f.left_eye_yaw_deg + f.right_eye_yaw_deg) / 2, 1e-12);
+    ASSERT_NEAR(f.eye_yaw_deg, (f.left_eye_yaw_deg + f.right_eye_yaw_deg) / 2,
+                1e-12);
   }
   EXPECT_GT(hi - lo, 0.1);
   EXPECT_LT(hi - lo, 3.0);

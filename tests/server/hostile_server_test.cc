@@ -124,8 +124,7 @@ TEST(HostileServerTest, AcceptedConnectionsHaveNagleOff) {
           peer.sin_family == AF_INET && peer.sin_port == mine.sin_port) {
         int nodelay = 0;
         socklen_t size = sizeof(nodelay);
-        ASSERT_EQ(getsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &nodelay, &size),
-                  0);
+        ASSERT_EQ(getsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &nodelay, &size), 0);
         found = nodelay;
       }
       close(fd);

@@ -63,8 +63,8 @@ absl::StatusOr<GazeScript> PointScript(const GazeRequest& request,
     const auto field = s.GetPayload(kFieldPayloadUrl);
     const std::string path = field ? std::string(*field) : "";
     if (absl::StartsWith(path, "targets[0].position")) {
-      return TargetPositionError(absl::StrReplaceAll(
-          s.message(), {{path, "the point"}}));
+      return TargetPositionError(
+          absl::StrReplaceAll(s.message(), {{path, "the point"}}));
     }
     return WithFlag(s);
   }
