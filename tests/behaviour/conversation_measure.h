@@ -18,6 +18,7 @@
 #include "headeye/behaviour/behaviour.h"
 #include "headeye/model/clip.h"
 #include "headeye/model/script.h"
+#include "tests/support/test_random.h"
 
 namespace headeye::behaviour_test {
 
@@ -25,22 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad = kPi / 180.0;
 constexpr double kFps = 60.0;
 
-// A fixed generator for the test's own inputs (turn lengths).
-class InputRandom {
- public:
-  explicit InputRandom(uint64_t seed) : state_(seed) {}
-  double Uniform(double lo, double hi) {
-    state_ += 0x9E3779B97F4A7C15ULL;
-    uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
-  }
-
- private:
-  uint64_t state_;
-};
+using InputRandom = ::headeye::testing::TestRandom;
 
 struct Dir3 {
   double x, y, z;

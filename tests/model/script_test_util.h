@@ -18,6 +18,7 @@
 #include "headeye/model/script.h"
 #include "model/internal/script_plan.h"
 #include "tests/support/same_bits.h"
+#include "tests/support/test_random.h"
 
 namespace headeye::testing {
 
@@ -44,24 +45,6 @@ inline internal::ScriptPlanData ScriptDataOf(
   EXPECT_TRUE(plan.ok()) << plan.status();
   return plan.ok() ? *std::move(plan) : internal::ScriptPlanData{};
 }
-
-// A small deterministic generator for test inputs (SplitMix64 again, its
-// raw outputs mapped to [0, 1) here, so the inputs are the same everywhere).
-class TestRandom {
- public:
-  explicit TestRandom(uint64_t seed) : state_(seed) {}
-  double Uniform(double lo, double hi) {
-    state_ += 0x9E3779B97F4A7C15ULL;
-    uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
-  }
-
- private:
-  uint64_t state_;
-};
 
 // K targets, onsets `min_gap`..`max_gap` apart (short gaps retarget
 // mid-shift), yaw and pitch over their ranges (pitch 0 if !pitch),
