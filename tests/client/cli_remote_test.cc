@@ -5,12 +5,16 @@
 // --local, `health`, errors on one line with the gRPC code, deadlines, and
 // a stream that survives the server being killed and restarted.
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <regex>
 #include <string>
 #include <thread>
@@ -181,20 +185,80 @@ TEST_F(CliRemoteTest, UnreachableServerIsOneUnavailableLine) {
   }
 }
 
+// A loopback HTTP/2 peer that takes connections and calls and never
+// answers one: it sends its SETTINGS (empty) and acknowledges the client's,
+// then only reads. A call there can only end at its deadline, however fast
+// the machine (against the real server a call can finish inside gRPC's
+// timer resolution, before a deadline of microseconds fires).
+class SilentServer {
+ public:
+  SilentServer() {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address = {};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t length = sizeof(address);
+    if (fd_ < 0 ||
+        bind(fd_, reinterpret_cast<sockaddr*>(&address), length) != 0 ||
+        listen(fd_, 16) != 0 ||
+        getsockname(fd_, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+      ADD_FAILURE() << "cannot listen on loopback: " << strerror(errno);
+      return;
+    }
+    port_ = ntohs(address.sin_port);
+    thread_ = std::thread([this] { Serve(); });
+  }
+  ~SilentServer() {
+    stop_ = true;
+    if (fd_ >= 0) shutdown(fd_, SHUT_RDWR);
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) close(fd_);
+  }
+  std::string target() const { return "127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  void Serve() {
+    std::vector<std::thread> connections;
+    while (!stop_) {
+      const int c = accept(fd_, nullptr, nullptr);
+      if (c < 0) break;
+      connections.emplace_back([c] {
+        // SETTINGS (no parameters), then SETTINGS with the ACK flag.
+        static const char kFrames[] = {0, 0, 0, 4, 0, 0, 0, 0, 0,
+                                       0, 0, 0, 4, 1, 0, 0, 0, 0};
+        if (write(c, kFrames, sizeof(kFrames)) != sizeof(kFrames)) {
+          close(c);
+          return;
+        }
+        char buffer[4096];
+        while (read(c, buffer, sizeof(buffer)) > 0) {
+        }
+        close(c);
+      });
+    }
+    for (std::thread& t : connections) t.join();
+  }
+
+  int fd_ = -1;
+  int port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 TEST_F(CliRemoteTest, EveryCallHasTheDeadlineFlag) {
   // An attempt that delivers no frame within its deadline ends the call
-  // (one that delivers some resumes: CliDeadlineTest).
-  const SubprocessResult late =
-      RunCli(With(Remote("synth"), {"--deadline", "1us", "--angle", "55",
-                                    "--display-time", "60", "--fps", "1000"}));
-  EXPECT_EQ(late.exit_code, 1) << late.Describe();
-  ASSERT_EQ(SplitLines(late.stderr_text).size(), 1u) << late.stderr_text;
-  EXPECT_THAT(late.stderr_text, StartsWith("headeye: DEADLINE_EXCEEDED: "));
-  const SubprocessResult plan =
-      RunCli(With(Remote("plan"), {"--deadline", "1us", "--angle", "55",
-                                   "--display-time", "2", "--fps", "60"}));
-  EXPECT_EQ(plan.exit_code, 1) << plan.Describe();
-  EXPECT_THAT(plan.stderr_text, StartsWith("headeye: DEADLINE_EXCEEDED: "));
+  // (one that delivers some resumes: CliDeadlineTest); a unary call ends
+  // at its deadline.
+  const SilentServer silent;
+  for (const std::string command : {"synth", "plan"}) {
+    const SubprocessResult late =
+        RunCli({command, "--target", silent.target(), "--deadline", "300ms",
+                "--max-retries", "0", "--angle", "55", "--display-time", "2",
+                "--fps", "60"});
+    EXPECT_EQ(late.exit_code, 1) << late.Describe();
+    ASSERT_EQ(SplitLines(late.stderr_text).size(), 1u) << late.stderr_text;
+    EXPECT_THAT(late.stderr_text, StartsWith("headeye: DEADLINE_EXCEEDED: "));
+  }
 
   for (const std::string bad : {"0s", "-1s"}) {
     const SubprocessResult result =
