@@ -88,7 +88,15 @@ TEST(LimitsTest, A100MiBRequestCostsLessThan12MBOfServerMemory) {
   // read buffers stay in the heap); without the memory quota it would be
   // about the message, 100 MB. At the default --memory_quota_mib=8 the
   // growth was 8.3-9.1 MB in three runs.
+  // Under TSan one run in about seven grew by 82 MB (the shadow of what the
+  // quota let in, and of the freed buffers the heap keeps), so its bound is
+  // 200 MB: without the quota the message alone, shadowed, is several
+  // hundred.
+#if defined(__SANITIZE_THREAD__)
+  constexpr long kBoundKib = 200 * 1000;
+#else
   constexpr long kBoundKib = kSanitizedAllocator ? 48 * 1000 : 12 * 1000;
+#endif
   EXPECT_LT(after - before, kBoundKib)
       << "peak RSS " << before << " KiB -> " << after << " KiB";
   ExpectStillServes(server);
