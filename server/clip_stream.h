@@ -102,8 +102,9 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
   void set_description(std::string description) {
     description_ = std::move(description);
   }
-  // The call holds a slot of `client`'s (AdmitCall), released when it is
-  // done.
+  // The call holds a slot of `client`'s (AdmitCall), released once its
+  // last operation is handed to gRPC (ReleaseSlot): the client may start
+  // its next call as soon as it has the status, before OnDone runs here.
   void set_admitted(std::string client) {
     admitted_ = true;
     client_ = std::move(client);
@@ -116,6 +117,7 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     refused_ = true;
     service_->CountRefusal(status);
     service_->AttachField(context_, status);
+    ReleaseSlot();
     HEADEYE_OPERATION_START(this);
     Finish(wire::ToGrpcStatus(status));
   }
@@ -238,6 +240,7 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
     const bool last = next_ == end_;
     writing_frames_ = count;
     finishing_write_ = last;
+    if (last) ReleaseSlot();
     HEADEYE_OPERATION_START(this);
     if (last) {
       StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
@@ -278,8 +281,17 @@ class ClipStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
   void EndEarly() {
     SetCutOutcome();
     const grpc::Status status = wire::ToGrpcStatus(outcome_);
+    ReleaseSlot();
     HEADEYE_OPERATION_START(this);
     Finish(status);
+  }
+
+  // Gives the client's slot back (once): before the call's last operation
+  // starts, since its completion may run OnDone on another thread at once.
+  void ReleaseSlot() {
+    if (!admitted_) return;
+    admitted_ = false;
+    service_->ReleaseCall(client_);
   }
 
   HeadEyeServiceImpl* const service_;

@@ -156,6 +156,7 @@ void LiveStream::OnWriteDone(bool ok) {
 void LiveStream::FinishWith(const absl::Status& status) {
   outcome_ = status;
   service_->AttachField(context_, status);
+  ReleaseSlot();
   HEADEYE_OPERATION_START(this);
   Finish(wire::ToGrpcStatus(status));
 }
@@ -172,8 +173,15 @@ void LiveStream::EndEarly() {
     ended_by_ =
         outcome_.code() == absl::StatusCode::kCancelled ? "client" : "server";
   }
+  ReleaseSlot();
   HEADEYE_OPERATION_START(this);
   Finish(wire::ToGrpcStatus(outcome_));
+}
+
+void LiveStream::ReleaseSlot() {
+  if (!admitted_) return;
+  admitted_ = false;
+  service_->ReleaseCall(client_);
 }
 
 void LiveStream::OnDone() {

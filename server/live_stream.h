@@ -56,6 +56,9 @@ class LiveStream final
   // refusal before the session began).
   void FinishWith(const absl::Status& status);
   void EndEarly();
+  // Gives the client's slot back (once), before the call's last operation
+  // starts: the client may begin its next call as soon as it has the status.
+  void ReleaseSlot();
   void Read();
 
   HeadEyeServiceImpl* const service_;
@@ -65,7 +68,7 @@ class LiveStream final
   const absl::Time start_time_;
   const absl::Time connection_first_seen_;
   std::string client_;
-  bool admitted_ = false;
+  bool admitted_ = false;  // Holds a slot of client_'s until ReleaseSlot.
   HeadEyeServiceImpl::StreamWatch watch_{context_};
   bool watched_ = false;
   std::string ended_by_ = "server";

@@ -7,6 +7,7 @@
 // its slot freed. Two clients on one machine: the server listens on [::]
 // and one client comes from 127.0.0.1, the other from ::1.
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <regex>
@@ -70,6 +71,31 @@ size_t WaitForLines(ServerProcess& server, const std::regex& pattern,
     std::this_thread::sleep_for(milliseconds(20));
   }
   return seen;
+}
+
+// A client that keeps within its share is never refused, however fast it
+// starts its next call: a stream gives its slot back before its last
+// operation, not when the server's side of the call is torn down after the
+// client already has the status.
+TEST(FairShareTest, BackToBackCallsWithinTheShareAreNeverRefused) {
+  ServerProcess server;
+  ASSERT_TRUE(
+      server.Start({"--max_calls_total=8", "--max_calls_per_client=2"}));
+  std::atomic<int> refused{0};
+  std::atomic<int> served{0};
+  std::vector<std::thread> loops;
+  for (int t = 0; t < 2; ++t) {
+    loops.emplace_back([&] {
+      auto stub = StubFrom(server, "127.0.0.1");
+      for (int i = 0; i < 150; ++i) {
+        const StreamResult r = ReadStream(*stub, MakeRequest(55, 0.5, 60));
+        (r.status.ok() ? served : refused).fetch_add(1);
+      }
+    });
+  }
+  for (std::thread& t : loops) t.join();
+  EXPECT_EQ(refused.load(), 0);
+  EXPECT_EQ(served.load(), 300);
 }
 
 TEST(FairShareTest, ClientPastItsShareIsRefusedWithARetryHintOthersServed) {
