@@ -706,28 +706,42 @@ void PlanNaturalShift(const GazePlan& g, const Motion& prev,
   s->eye_vor.duration_s = s->eye_vor.end_s - landing;
 }
 
+// Fills free_eye (EvaluateShift's) for the eye's demand (yaw, pitch), its
+// margin in free_eye[2] on entry: an eye within the margin of the demand
+// stays inside the band's inner edge (normalised radius 1 - w0 / OMR; the
+// range itself in GAZE_LOCKED) when the demand's radius plus the margin
+// over the smaller semi-axis is below it, and 2 says so; else GAZE_LOCKED's
+// 0 (the clamp), or NATURAL's 1 with the widths, `width()` asked only then.
+template <typename Width>
+inline void SetFreeEye(SynthesisMode mode, const OculomotorRange& range,
+                       const ShiftPlan& s, double yaw, double pitch,
+                       Width width, double* free_eye) {
+  const double margin = free_eye[2];
+  free_eye[0] = yaw;
+  free_eye[1] = pitch;
+  const bool natural = mode == SynthesisMode::kNatural;
+  if (InsideWithMargin(range, yaw, pitch, margin,
+                       natural ? s.natural.width_full_deg : 0.0)) {
+    free_eye[2] = 2.0;
+  } else if (natural) {
+    free_eye[2] = 1.0;
+    free_eye[3] = s.natural.width_full_deg;
+    free_eye[4] = width();
+  } else {
+    free_eye[2] = 0.0;
+  }
+}
+
 void EvaluateNaturalShift(const ShiftPlan& s, const OculomotorRange& range,
                           double tau, Frame* f, double* free_eye) {
   const NaturalPositions pos = NaturalPositionsAt(s, tau);
   double eye_yaw, eye_pitch;
   NaturalEye(s, pos, range, &eye_yaw, &eye_pitch);
   if (free_eye != nullptr) {
-    // The demand and the soft limit's widths, for each eye's own limit;
-    // free_eye[2] holds the largest correction on entry. An eye within it
-    // of the demand stays inside the band's inner edge, where the normalised
-    // radius is 1 - w0 / OMR, when the demand's radius plus the correction
-    // over the smaller semi-axis is below that.
-    const double margin = free_eye[2];
-    free_eye[0] = pos.gaze[0] - pos.head[0];
-    free_eye[1] = pos.gaze[1] - pos.head[1];
-    if (InsideWithMargin(range, free_eye[0], free_eye[1], margin,
-                         s.natural.width_full_deg)) {
-      free_eye[2] = 2.0;
-    } else {
-      free_eye[2] = 1.0;
-      free_eye[3] = s.natural.width_full_deg;
-      free_eye[4] = WidthOf(s, pos);
-    }
+    // The demand and the soft limit's widths, for each eye's own limit.
+    SetFreeEye(
+        SynthesisMode::kNatural, range, s, pos.gaze[0] - pos.head[0],
+        pos.gaze[1] - pos.head[1], [&] { return WidthOf(s, pos); }, free_eye);
   }
   f->head_yaw_deg = pos.head[0] + 0.0;
   f->eye_yaw_deg = eye_yaw + 0.0;
@@ -786,11 +800,8 @@ void EvaluateShift(const ShiftPlan& s, SynthesisMode mode,
         (s.eye_saccade_pitch_deg * saccade.progress - head_pitch_change);
     if (free_eye != nullptr) {
       // As NATURAL's above, for the clamp at the ellipse.
-      const double margin = free_eye[2];
-      free_eye[0] = eye_yaw;
-      free_eye[1] = eye_pitch;
-      free_eye[2] =
-          InsideWithMargin(range, eye_yaw, eye_pitch, margin, 0.0) ? 2.0 : 0.0;
+      SetFreeEye(
+          mode, range, s, eye_yaw, eye_pitch, [] { return 0.0; }, free_eye);
     }
     ClampToOculomotorRange(range, &eye_yaw, &eye_pitch);
   }
@@ -861,23 +872,9 @@ inline void EvaluateSettling(const ShiftPlan& s, SynthesisMode mode,
   f->eye_phase = c.eye_phase;
   f->head_phase = c.head_phase;
   if (free_eye == nullptr) return;
-  const double margin = free_eye[2];
-  free_eye[0] = s.settled_demand_deg[0];
-  free_eye[1] = s.settled_demand_deg[1];
-  if (mode == SynthesisMode::kNatural) {
-    if (InsideWithMargin(range, free_eye[0], free_eye[1], margin,
-                         s.natural.width_full_deg)) {
-      free_eye[2] = 2.0;
-    } else {
-      free_eye[2] = 1.0;
-      free_eye[3] = s.natural.width_full_deg;
-      free_eye[4] = s.settled_width_deg;
-    }
-  } else {
-    free_eye[2] = InsideWithMargin(range, free_eye[0], free_eye[1], margin, 0.0)
-                      ? 2.0
-                      : 0.0;
-  }
+  SetFreeEye(
+      mode, range, s, s.settled_demand_deg[0], s.settled_demand_deg[1],
+      [&] { return s.settled_width_deg; }, free_eye);
 }
 
 // The fixational offset (microsaccades, drift, and the handover of the
